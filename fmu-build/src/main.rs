@@ -1,0 +1,163 @@
+//! Builds the FibrePendulum library, packages it as an FMI 2.0 co-simulation FMU and runs the
+//! packaged binary over the model's DefaultExperiment, as a master would.
+
+// The FMU's platform folder is linux64, and the logger relies on the x86_64 SysV calling
+// convention (see runner.rs).
+#[cfg(not(all(target_os = "linux", target_arch = "x86_64")))]
+compile_error!("fmu-build packages and runs linux64 (x86_64 Linux) binaries only");
+
+mod cargo_build;
+mod dylib;
+mod error;
+mod fmi2;
+mod model;
+mod package;
+mod runner;
+mod tempdir;
+
+use error::{Context, Error, Result};
+use model::ModelDescription;
+use std::ffi::OsString;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+const USAGE: &str = "\
+Usage: cargo run --release -p fmu-build -- [--out PATH] [--no-run]
+
+Builds the fibre-pendulum library in release mode, packages it with modelDescription.xml as an
+FMI 2.0 co-simulation FMU, then loads the packaged binary and simulates the DefaultExperiment.
+
+Options:
+  --out PATH  where to write the FMU (default: <target dir>/fmu/<modelIdentifier>.fmu)
+  --no-run    package only; do not load and simulate the FMU
+  --help      print this help";
+
+#[derive(Debug, Default, PartialEq)]
+struct Options {
+    out: Option<PathBuf>,
+    no_run: bool,
+}
+
+/// Parses the arguments; `None` means help was asked for.
+fn parse_args(args: impl IntoIterator<Item = OsString>) -> Result<Option<Options>> {
+    let mut options = Options::default();
+    let mut args = args.into_iter();
+    while let Some(arg) = args.next() {
+        match arg.to_str() {
+            Some("--help" | "-h") => return Ok(None),
+            Some("--no-run") => options.no_run = true,
+            Some("--out") => {
+                let path = args
+                    .next()
+                    .ok_or_else(|| Error::new("--out needs a path"))?;
+                options.out = Some(path.into());
+            }
+            _ => return Err(Error::new(format!("unknown argument {arg:?}"))),
+        }
+    }
+    Ok(Some(options))
+}
+
+fn main() -> ExitCode {
+    let options = match parse_args(std::env::args_os().skip(1)) {
+        Ok(Some(options)) => options,
+        Ok(None) => {
+            println!("{USAGE}");
+            return ExitCode::SUCCESS;
+        }
+        Err(error) => {
+            eprintln!("error: {error}\n\n{USAGE}");
+            return ExitCode::from(2);
+        }
+    };
+    match run(&options) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(error) => {
+            eprintln!("error: {error}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(options: &Options) -> Result<()> {
+    let root = cargo_build::workspace_root();
+    let target_dir = cargo_build::target_dir(&root)?;
+    let library = cargo_build::build_library(&root, &target_dir)?;
+
+    let xml_path = root
+        .join("modelDescription")
+        .join(package::MODEL_DESCRIPTION);
+    let xml =
+        std::fs::read_to_string(&xml_path).context(format!("reading {}", xml_path.display()))?;
+    let model = ModelDescription::parse(&xml).context(xml_path.display())?;
+    let binary = std::fs::read(&library).context(format!("reading {}", library.display()))?;
+    let fmu = match &options.out {
+        Some(out) => out.clone(),
+        None => target_dir
+            .join("fmu")
+            .join(format!("{}.fmu", model.model_identifier)),
+    };
+    package::write_fmu(&fmu, xml.as_bytes(), &model.model_identifier, &binary)?;
+    let size = std::fs::metadata(&fmu).context(fmu.display())?.len();
+    println!("FMU:              {} ({size} bytes)", fmu.display());
+    if options.no_run {
+        return Ok(());
+    }
+
+    let report = runner::run(&fmu).context(format!("running {}", fmu.display()))?;
+    print_summary(&report);
+    Ok(())
+}
+
+fn print_summary(report: &runner::Report) {
+    let e = &report.experiment;
+    println!(
+        "experiment:       start {} s, stop {} s, tolerance {:e}, step {:e} s",
+        e.start, e.stop, e.tolerance, e.step
+    );
+    println!("steps:            {}", report.steps);
+    let [(phi_min, phi_max), (_, f_v1), (_, f_v2)] = report.extremes;
+    println!(
+        "phi:              min {:.4} deg (t = {:.3} s), max {:.4} deg (t = {:.3} s)",
+        phi_min.value.to_degrees(),
+        phi_min.time,
+        phi_max.value.to_degrees(),
+        phi_max.time
+    );
+    for (name, peak) in [("F_v1", f_v1), ("F_v2", f_v2)] {
+        println!(
+            "peak {name}:        {:.3} N (t = {:.3} s)",
+            peak.value, peak.time
+        );
+    }
+    let wall = report.wall_time.as_secs_f64();
+    println!("wall time:        {wall:.3} s (simulation loop)");
+    println!(
+        "real-time factor: {:.1} (simulated time / wall time)",
+        (e.stop - e.start) / wall
+    );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(args: &[&str]) -> Result<Option<Options>> {
+        parse_args(args.iter().map(OsString::from))
+    }
+
+    #[test]
+    fn parses_the_flags() {
+        assert_eq!(parse(&[]).unwrap(), Some(Options::default()));
+        let options = parse(&["--no-run", "--out", "x/y.fmu"]).unwrap().unwrap();
+        assert_eq!(options.out, Some(PathBuf::from("x/y.fmu")));
+        assert!(options.no_run);
+        assert_eq!(parse(&["--out", "a", "--help"]).unwrap(), None);
+    }
+
+    #[test]
+    fn rejects_bad_arguments() {
+        assert!(parse(&["--out"]).is_err());
+        assert!(parse(&["--frobnicate"]).is_err());
+    }
+}

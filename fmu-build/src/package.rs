@@ -1,0 +1,150 @@
+//! The FMU archive: writing it (atomically) and extracting it.
+
+use crate::error::{Context, Result};
+use std::fs::{self, File};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use zip::write::SimpleFileOptions;
+use zip::{CompressionMethod, ZipArchive, ZipWriter};
+
+/// The archive path of the model description.
+pub const MODEL_DESCRIPTION: &str = "modelDescription.xml";
+/// The FMI 2.0 platform folder of the binary this tool packages.
+const PLATFORM: &str = "linux64";
+
+/// The archive path of the shared library for `model_identifier`.
+pub fn binary_entry(model_identifier: &str) -> String {
+    format!("binaries/{PLATFORM}/{model_identifier}.so")
+}
+
+/// Writes the FMU to `out` via a temporary file in the same directory, then renames it into place.
+pub fn write_fmu(
+    out: &Path,
+    model_description: &[u8],
+    model_identifier: &str,
+    binary: &[u8],
+) -> Result<()> {
+    let dir = match out.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() => dir,
+        _ => Path::new("."),
+    };
+    fs::create_dir_all(dir).context(format!("creating {}", dir.display()))?;
+    let temp = temp_path(out);
+    let written = File::create(&temp)
+        .context(format!("creating {}", temp.display()))
+        .and_then(|file| {
+            let file = write_archive(file, model_description, model_identifier, binary)
+                .context(format!("writing {}", temp.display()))?;
+            file.sync_all()
+                .context(format!("syncing {}", temp.display()))
+        })
+        .and_then(|()| fs::rename(&temp, out).context(format!("renaming to {}", out.display())));
+    if written.is_err() {
+        let _ = fs::remove_file(&temp);
+    }
+    written
+}
+
+/// Extracts every entry of the FMU at `fmu` into `dir` (entry paths are sanitised by `zip`).
+pub fn extract(fmu: &Path, dir: &Path) -> Result<()> {
+    let file = File::open(fmu).context(format!("opening {}", fmu.display()))?;
+    let mut archive = ZipArchive::new(file).context(format!("reading {}", fmu.display()))?;
+    archive.extract(dir).context(format!(
+        "extracting {} into {}",
+        fmu.display(),
+        dir.display()
+    ))
+}
+
+fn temp_path(out: &Path) -> PathBuf {
+    let name = out
+        .file_name()
+        .map_or_else(Default::default, |n| n.to_string_lossy());
+    out.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
+}
+
+fn write_archive(
+    file: File,
+    model_description: &[u8],
+    model_identifier: &str,
+    binary: &[u8],
+) -> zip::result::ZipResult<File> {
+    let options = SimpleFileOptions::default().compression_method(CompressionMethod::Deflated);
+    let executable = options.unix_permissions(0o755);
+    let mut zip = ZipWriter::new(file);
+    zip.start_file(MODEL_DESCRIPTION, options.unix_permissions(0o644))?;
+    zip.write_all(model_description)?;
+    zip.add_directory("binaries/", executable)?;
+    zip.add_directory(format!("binaries/{PLATFORM}/"), executable)?;
+    zip.start_file(binary_entry(model_identifier), executable)?;
+    zip.write_all(binary)?;
+    zip.finish()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tempdir::TempDir;
+    use std::io::Read;
+
+    const XML: &[u8] = b"<fmiModelDescription/>";
+    const BINARY: &[u8] = b"\x7fELF not really a shared library";
+
+    fn package(dir: &TempDir) -> PathBuf {
+        let out = dir.path().join("sub/dir/M.fmu");
+        write_fmu(&out, XML, "M", BINARY).unwrap();
+        out
+    }
+
+    #[test]
+    fn archive_has_the_fmi_layout_deflated() {
+        let dir = TempDir::new("fmu-build-test").unwrap();
+        let out = package(&dir);
+        let mut archive = ZipArchive::new(File::open(&out).unwrap()).unwrap();
+        let names: Vec<_> = archive.file_names().collect();
+        assert_eq!(
+            names,
+            [
+                "modelDescription.xml",
+                "binaries/",
+                "binaries/linux64/",
+                "binaries/linux64/M.so"
+            ]
+        );
+        for (name, content) in [(MODEL_DESCRIPTION, XML), ("binaries/linux64/M.so", BINARY)] {
+            let mut entry = archive.by_name(name).unwrap();
+            assert_eq!(entry.compression(), CompressionMethod::Deflated, "{name}");
+            let mut bytes = Vec::new();
+            entry.read_to_end(&mut bytes).unwrap();
+            assert_eq!(bytes, content, "{name}");
+        }
+        assert!(archive.by_name("binaries/linux64/").unwrap().is_dir());
+        // Only the FMU is left: the temporary file was renamed into place.
+        let left: Vec<_> = fs::read_dir(out.parent().unwrap()).unwrap().collect();
+        assert_eq!(left.len(), 1);
+    }
+
+    #[test]
+    fn rewriting_replaces_the_fmu_and_extract_round_trips() {
+        let dir = TempDir::new("fmu-build-test").unwrap();
+        fs::create_dir_all(dir.path().join("sub/dir")).unwrap();
+        fs::write(dir.path().join("sub/dir/M.fmu"), b"stale").unwrap();
+        let out = package(&dir);
+        let unpacked = dir.path().join("unpacked");
+        extract(&out, &unpacked).unwrap();
+        assert_eq!(fs::read(unpacked.join(MODEL_DESCRIPTION)).unwrap(), XML);
+        assert_eq!(fs::read(unpacked.join(binary_entry("M"))).unwrap(), BINARY);
+    }
+
+    #[test]
+    fn failed_write_leaves_no_temporary_file() {
+        let dir = TempDir::new("fmu-build-test").unwrap();
+        // The target is an existing directory, so the final rename fails.
+        let out = dir.path().join("M.fmu");
+        fs::create_dir(&out).unwrap();
+        fs::write(out.join("keep"), b"").unwrap();
+        assert!(write_fmu(&out, XML, "M", BINARY).is_err());
+        let left: Vec<_> = fs::read_dir(dir.path()).unwrap().collect();
+        assert_eq!(left.len(), 1);
+    }
+}

@@ -1,0 +1,392 @@
+//! Runs a packaged FMU through its C API, as a co-simulation master does.
+
+use crate::dylib::Library;
+use crate::error::{Context, Error, Result};
+use crate::fmi2::{self, Api, CallbackFunctions, CallbackLogger, Component, Status};
+use crate::model::{Experiment, ModelDescription};
+use crate::package;
+use crate::tempdir::TempDir;
+use std::borrow::Cow;
+use std::ffi::{c_char, CStr, CString};
+use std::fmt::{Display, Write as _};
+use std::io::Write as _;
+use std::os::unix::ffi::OsStrExt;
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+/// The outputs read after every step, in this order.
+pub const OUTPUTS: [&str; 3] = ["phi", "F_v1", "F_v2"];
+
+/// What one run over the DefaultExperiment produced.
+pub struct Report {
+    pub experiment: Experiment,
+    pub steps: usize,
+    /// Time spent in the fmi2DoStep/fmi2GetReal loop.
+    pub wall_time: Duration,
+    /// Per output (see [`OUTPUTS`]): the smallest and the largest sample, initial values included.
+    pub extremes: [(Sample, Sample); 3],
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    pub time: f64,
+    pub value: f64,
+}
+
+/// Extracts the FMU at `fmu` into a temp dir and simulates its DefaultExperiment from there.
+pub fn run(fmu: &Path) -> Result<Report> {
+    let dir = TempDir::new("fmu-build-run")?;
+    package::extract(fmu, dir.path())?;
+    let xml_path = dir.path().join(package::MODEL_DESCRIPTION);
+    let xml =
+        std::fs::read_to_string(&xml_path).context(format!("reading {}", xml_path.display()))?;
+    let model = ModelDescription::parse(&xml).context("the FMU's modelDescription.xml")?;
+    let mut value_references = [0; OUTPUTS.len()];
+    for (vr, name) in value_references.iter_mut().zip(OUTPUTS) {
+        *vr = model.real_value_reference(name)?;
+    }
+    let library = Library::open(
+        &dir.path()
+            .join(package::binary_entry(&model.model_identifier)),
+    )?;
+    // SAFETY: the binary is an FMI 2.0 one, as its model description says; `api` is declared
+    // after `library`, so it is dropped (and never called) after the library is closed.
+    let api = unsafe { Api::load(&library)? };
+    check_platform(&api)?;
+    let resources = file_uri(&dir.path().join("resources"));
+    simulate(&api, &model, &resources, &value_references)
+}
+
+fn simulate(
+    api: &Api,
+    model: &ModelDescription,
+    resource_uri: &str,
+    value_references: &[fmi2::ValueReference; OUTPUTS.len()],
+) -> Result<Report> {
+    let experiment = model.experiment;
+    let mut instance = Instance::new(api, &model.model_identifier, &model.guid, resource_uri)?;
+    instance.setup_experiment(&experiment)?;
+    instance.call("fmi2EnterInitializationMode", api.enter_initialization_mode)?;
+    instance.call("fmi2ExitInitializationMode", api.exit_initialization_mode)?;
+
+    let mut outputs = [0.0; OUTPUTS.len()];
+    instance.get_real(value_references, &mut outputs)?;
+    let mut extremes = outputs.map(|value| {
+        let sample = Sample {
+            time: experiment.start,
+            value,
+        };
+        (sample, sample)
+    });
+    let steps = step_count(&experiment);
+    let began = Instant::now();
+    for i in 0..steps {
+        let (time, next) = (
+            communication_point(&experiment, steps, i),
+            communication_point(&experiment, steps, i + 1),
+        );
+        instance.do_step(time, next - time)?;
+        instance.get_real(value_references, &mut outputs)?;
+        for ((name, (min, max)), value) in OUTPUTS.iter().zip(&mut extremes).zip(outputs) {
+            if !value.is_finite() {
+                return Err(Error::new(format!("{name} is {value} at t = {next} s")));
+            }
+            let sample = Sample { time: next, value };
+            if value < min.value {
+                *min = sample;
+            }
+            if value > max.value {
+                *max = sample;
+            }
+        }
+    }
+    let wall_time = began.elapsed();
+    instance.call("fmi2Terminate", api.terminate)?;
+    Ok(Report {
+        experiment,
+        steps,
+        wall_time,
+        extremes,
+    })
+}
+
+/// The number of steps of `experiment.step` that reach its stop time (the last may be shorter).
+fn step_count(experiment: &Experiment) -> usize {
+    let exact = (experiment.stop - experiment.start) / experiment.step;
+    let nearest = exact.round();
+    let steps = if (exact - nearest).abs() <= 1e-9 * nearest.max(1.0) {
+        nearest
+    } else {
+        exact.ceil()
+    };
+    steps.max(1.0) as usize
+}
+
+/// The `i`th of `steps + 1` communication points, computed from the start to avoid drift.
+fn communication_point(experiment: &Experiment, steps: usize, i: usize) -> f64 {
+    if i >= steps {
+        experiment.stop
+    } else {
+        (experiment.start + i as f64 * experiment.step).min(experiment.stop)
+    }
+}
+
+/// A `file://` URI for an absolute path, percent-encoding all but unreserved characters and '/'.
+fn file_uri(path: &Path) -> String {
+    let mut uri = String::from("file://");
+    for &byte in path.as_os_str().as_bytes() {
+        if byte.is_ascii_alphanumeric() || b"/-._~".contains(&byte) {
+            uri.push(char::from(byte));
+        } else {
+            let _ = write!(uri, "%{byte:02X}");
+        }
+    }
+    uri
+}
+
+fn check_platform(api: &Api) -> Result<()> {
+    for (name, function, expected) in [
+        ("fmi2GetTypesPlatform", api.get_types_platform, "default"),
+        ("fmi2GetVersion", api.get_version, "2.0"),
+    ] {
+        // SAFETY: both functions take no arguments and return a static string or NULL.
+        let found = unsafe { c_text(function()) };
+        if found != expected {
+            return Err(Error::new(format!(
+                "{name} returned {found:?}, not {expected:?}"
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// An instantiated FMU; frees the component on drop unless the FMU reported fmi2Fatal.
+struct Instance<'a> {
+    api: &'a Api,
+    component: Component,
+    fatal: bool,
+    // Kept alive for as long as the component: the FMU may keep pointers to them.
+    _callbacks: Box<CallbackFunctions>,
+    _strings: [CString; 3],
+}
+
+impl<'a> Instance<'a> {
+    fn new(api: &'a Api, name: &str, guid: &str, resource_uri: &str) -> Result<Self> {
+        let strings = [name, guid, resource_uri].map(CString::new);
+        let [Ok(name), Ok(guid), Ok(resource_uri)] = strings else {
+            return Err(Error::new(
+                "instance name, GUID or resource URI contains a NUL byte",
+            ));
+        };
+        let callbacks = Box::new(CallbackFunctions {
+            logger: logger(),
+            allocate_memory: libc::calloc,
+            free_memory: libc::free,
+            step_finished: None,
+            component_environment: std::ptr::null_mut(),
+        });
+        // SAFETY: the arguments follow fmi2Instantiate's contract; the strings and callbacks live
+        // in the returned Instance, so they outlive the component.
+        let component = unsafe {
+            (api.instantiate)(
+                name.as_ptr(),
+                fmi2::CO_SIMULATION,
+                guid.as_ptr(),
+                resource_uri.as_ptr(),
+                &*callbacks,
+                fmi2::FALSE,
+                fmi2::TRUE,
+            )
+        };
+        if component.is_null() {
+            return Err(Error::new("fmi2Instantiate returned NULL"));
+        }
+        Ok(Self {
+            api,
+            component,
+            fatal: false,
+            _callbacks: callbacks,
+            _strings: [name, guid, resource_uri],
+        })
+    }
+
+    fn setup_experiment(&mut self, e: &Experiment) -> Result<()> {
+        let on = fmi2::TRUE;
+        // SAFETY: `component` is live (freed only on drop); all arguments are plain values.
+        let status = unsafe {
+            (self.api.setup_experiment)(self.component, on, e.tolerance, e.start, on, e.stop)
+        };
+        self.check(status, "fmi2SetupExperiment")
+    }
+
+    /// Calls one of the functions that take only the component.
+    fn call(
+        &mut self,
+        name: &str,
+        function: unsafe extern "C" fn(Component) -> Status,
+    ) -> Result<()> {
+        // SAFETY: `function` was resolved from the FMU's library, which outlives `self`, and
+        // `component` is live.
+        let status = unsafe { function(self.component) };
+        self.check(status, name)
+    }
+
+    fn do_step(&mut self, time: f64, step: f64) -> Result<()> {
+        // SAFETY: `component` is live; all arguments are plain values.
+        let status = unsafe { (self.api.do_step)(self.component, time, step, fmi2::TRUE) };
+        self.check(
+            status,
+            format_args!("fmi2DoStep(t = {time} s, h = {step} s)"),
+        )
+    }
+
+    fn get_real(&mut self, vrs: &[fmi2::ValueReference], values: &mut [f64]) -> Result<()> {
+        assert_eq!(vrs.len(), values.len());
+        // SAFETY: `component` is live and both arrays hold `vrs.len()` elements.
+        let status = unsafe {
+            (self.api.get_real)(self.component, vrs.as_ptr(), vrs.len(), values.as_mut_ptr())
+        };
+        self.check(status, "fmi2GetReal")
+    }
+
+    fn check(&mut self, status: Status, call: impl Display) -> Result<()> {
+        if status == fmi2::OK {
+            return Ok(());
+        }
+        self.fatal |= status == fmi2::FATAL;
+        let name = fmi2::status_name(status);
+        Err(Error::new(format!("{call} returned {name} ({status})")))
+    }
+}
+
+impl Drop for Instance<'_> {
+    fn drop(&mut self) {
+        // After fmi2Fatal no FMI function may be called, fmi2FreeInstance included.
+        if !self.fatal {
+            // SAFETY: `component` came from fmi2Instantiate and is freed exactly once.
+            unsafe { (self.api.free_instance)(self.component) };
+        }
+    }
+}
+
+/// `fmi2CallbackLogger` without its variadic tail: prints the message to stderr.
+///
+/// The FMU passes a fully formatted message with '%' escaped as "%%", so the variadic arguments
+/// are never needed; the escapes are undone here.
+extern "C" fn log_message(
+    _environment: fmi2::ComponentEnvironment,
+    instance: *const c_char,
+    status: Status,
+    category: *const c_char,
+    message: *const c_char,
+) {
+    // SAFETY: the FMU passes NULL or NUL-terminated strings that are valid during the call.
+    let [instance, category, message] = [instance, category, message].map(|s| unsafe { c_text(s) });
+    let line = log_line(&instance, status, &category, &message);
+    // Never panic across the FFI boundary: a failed write to stderr is dropped.
+    let _ = writeln!(std::io::stderr(), "{line}");
+}
+
+/// One logger message as printed, with the FMU's "%%" escapes undone.
+fn log_line(instance: &str, status: Status, category: &str, message: &str) -> String {
+    let status = fmi2::status_name(status);
+    let message = message.replace("%%", "%");
+    format!("[{status}] {instance} [{category}] {message}")
+}
+
+/// [`log_message`] as the variadic `fmi2CallbackLogger` the FMU expects.
+fn logger() -> CallbackLogger {
+    type Fixed = extern "C" fn(
+        fmi2::ComponentEnvironment,
+        *const c_char,
+        Status,
+        *const c_char,
+        *const c_char,
+    );
+    // SAFETY: on x86_64 SysV (the only target this tool builds for) a variadic function receives
+    // its fixed arguments in the same registers as a non-variadic one with those parameters; the
+    // caller only additionally sets %al, which the callee may ignore. The tail is never read.
+    unsafe { std::mem::transmute::<Fixed, CallbackLogger>(log_message) }
+}
+
+/// The text of a C string, or "" for NULL.
+///
+/// # Safety
+/// `s` must be NULL or point to a NUL-terminated string that stays valid for the result's use.
+unsafe fn c_text<'s>(s: *const c_char) -> Cow<'s, str> {
+    if s.is_null() {
+        Cow::Borrowed("")
+    } else {
+        // SAFETY: non-NULL and NUL-terminated, per the caller.
+        unsafe { CStr::from_ptr(s) }.to_string_lossy()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn experiment(start: f64, stop: f64, step: f64) -> Experiment {
+        Experiment {
+            start,
+            stop,
+            tolerance: 1e-4,
+            step,
+        }
+    }
+
+    #[test]
+    fn steps_cover_the_experiment_without_drift() {
+        let e = experiment(0.0, 10.0, 1e-3);
+        let steps = step_count(&e);
+        assert_eq!(steps, 10_000);
+        assert_eq!(communication_point(&e, steps, 0), 0.0);
+        assert_eq!(communication_point(&e, steps, 7_777), 7_777.0 * 1e-3);
+        assert_eq!(communication_point(&e, steps, steps), 10.0);
+        // Each step size is the exact difference, so t + h lands on the next point.
+        for i in 0..steps {
+            let (t, next) = (
+                communication_point(&e, steps, i),
+                communication_point(&e, steps, i + 1),
+            );
+            assert_eq!(t + (next - t), next, "step {i}");
+        }
+    }
+
+    #[test]
+    fn a_partial_last_step_reaches_the_stop_time() {
+        let e = experiment(1.0, 2.05, 0.1);
+        let steps = step_count(&e);
+        assert_eq!(steps, 11);
+        assert_eq!(communication_point(&e, steps, 10), 2.0);
+        assert_eq!(communication_point(&e, steps, 11), 2.05);
+    }
+
+    #[test]
+    fn file_uri_percent_encodes() {
+        let uri = file_uri(Path::new("/tmp/a b/100%/résumé/resources"));
+        assert_eq!(uri, "file:///tmp/a%20b/100%25/r%C3%A9sum%C3%A9/resources");
+    }
+
+    #[test]
+    fn log_lines_undo_percent_escapes() {
+        let line = log_line("pendulum", 3, "logStatusError", "phi = 100%% off");
+        assert_eq!(line, "[fmi2Error] pendulum [logStatusError] phi = 100% off");
+    }
+
+    #[test]
+    fn logger_reads_the_fixed_arguments_through_the_variadic_type() {
+        let logger = logger();
+        // SAFETY: valid NUL-terminated strings; the call only prints to stderr.
+        unsafe {
+            logger(
+                std::ptr::null_mut(),
+                c"test".as_ptr(),
+                fmi2::OK,
+                c"logEvents".as_ptr(),
+                c"100%% through the variadic pointer".as_ptr(),
+                1.5f64,
+            )
+        };
+    }
+}
