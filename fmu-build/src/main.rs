@@ -116,15 +116,16 @@ fn print_summary(report: &runner::Report) {
         e.start, e.stop, e.tolerance, e.step
     );
     println!("steps:            {}", report.steps);
-    let [(phi_min, phi_max), (_, f_v1), (_, f_v2)] = report.extremes;
+    let [phi, f_v1, f_v2] = report.ranges;
     println!(
         "phi:              min {:.4} deg (t = {:.3} s), max {:.4} deg (t = {:.3} s)",
-        phi_min.value.to_degrees(),
-        phi_min.time,
-        phi_max.value.to_degrees(),
-        phi_max.time
+        phi.min.value.to_degrees(),
+        phi.min.time,
+        phi.max.value.to_degrees(),
+        phi.max.time
     );
-    for (name, peak) in [("F_v1", f_v1), ("F_v2", f_v2)] {
+    for (name, force) in [("F_v1", f_v1), ("F_v2", f_v2)] {
+        let peak = force.max;
         println!(
             "peak {name}:        {:.3} N (t = {:.3} s)",
             peak.value, peak.time

@@ -23,14 +23,43 @@ pub struct Report {
     pub steps: usize,
     /// Time spent in the fmi2DoStep/fmi2GetReal loop.
     pub wall_time: Duration,
-    /// Per output (see [`OUTPUTS`]): the smallest and the largest sample, initial values included.
-    pub extremes: [(Sample, Sample); 3],
+    /// Per output (see [`OUTPUTS`]), initial values included.
+    pub ranges: [Range; OUTPUTS.len()],
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sample {
     pub time: f64,
     pub value: f64,
+}
+
+/// The smallest and the largest sample of one output.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Range {
+    pub min: Sample,
+    pub max: Sample,
+}
+
+impl Range {
+    const EMPTY: Self = Self {
+        min: Sample {
+            time: f64::NAN,
+            value: f64::INFINITY,
+        },
+        max: Sample {
+            time: f64::NAN,
+            value: f64::NEG_INFINITY,
+        },
+    };
+
+    fn include(&mut self, sample: Sample) {
+        if sample.value < self.min.value {
+            self.min = sample;
+        }
+        if sample.value > self.max.value {
+            self.max = sample;
+        }
+    }
 }
 
 /// Extracts the FMU at `fmu` into a temp dir and simulates its DefaultExperiment from there.
@@ -45,12 +74,12 @@ pub fn run(fmu: &Path) -> Result<Report> {
     for (vr, name) in value_references.iter_mut().zip(OUTPUTS) {
         *vr = model.real_value_reference(name)?;
     }
-    let library = Library::open(
-        &dir.path()
-            .join(package::binary_entry(&model.model_identifier)),
-    )?;
+    let binary = dir
+        .path()
+        .join(package::binary_entry(&model.model_identifier));
+    let library = Library::open(&binary)?;
     // SAFETY: the binary is an FMI 2.0 one, as its model description says; `api` is declared
-    // after `library`, so it is dropped (and never called) after the library is closed.
+    // after `library`, so it goes out of scope before the library is closed.
     let api = unsafe { Api::load(&library)? };
     check_platform(&api)?;
     let resources = file_uri(&dir.path().join("resources"));
@@ -69,15 +98,10 @@ fn simulate(
     instance.call("fmi2EnterInitializationMode", api.enter_initialization_mode)?;
     instance.call("fmi2ExitInitializationMode", api.exit_initialization_mode)?;
 
+    let mut ranges = [Range::EMPTY; OUTPUTS.len()];
     let mut outputs = [0.0; OUTPUTS.len()];
     instance.get_real(value_references, &mut outputs)?;
-    let mut extremes = outputs.map(|value| {
-        let sample = Sample {
-            time: experiment.start,
-            value,
-        };
-        (sample, sample)
-    });
+    record(&mut ranges, experiment.start, outputs)?;
     let steps = step_count(&experiment);
     let began = Instant::now();
     for i in 0..steps {
@@ -87,18 +111,7 @@ fn simulate(
         );
         instance.do_step(time, next - time)?;
         instance.get_real(value_references, &mut outputs)?;
-        for ((name, (min, max)), value) in OUTPUTS.iter().zip(&mut extremes).zip(outputs) {
-            if !value.is_finite() {
-                return Err(Error::new(format!("{name} is {value} at t = {next} s")));
-            }
-            let sample = Sample { time: next, value };
-            if value < min.value {
-                *min = sample;
-            }
-            if value > max.value {
-                *max = sample;
-            }
-        }
+        record(&mut ranges, next, outputs)?;
     }
     let wall_time = began.elapsed();
     instance.call("fmi2Terminate", api.terminate)?;
@@ -106,8 +119,19 @@ fn simulate(
         experiment,
         steps,
         wall_time,
-        extremes,
+        ranges,
     })
+}
+
+/// Adds the outputs at `time` to their ranges; a non-finite output is an error.
+fn record(ranges: &mut [Range], time: f64, outputs: [f64; OUTPUTS.len()]) -> Result<()> {
+    for ((range, name), value) in ranges.iter_mut().zip(OUTPUTS).zip(outputs) {
+        if !value.is_finite() {
+            return Err(Error::new(format!("{name} is {value} at t = {time} s")));
+        }
+        range.include(Sample { time, value });
+    }
+    Ok(())
 }
 
 /// The number of steps of `experiment.step` that reach its stop time (the last may be shorter).
@@ -360,6 +384,23 @@ mod tests {
         assert_eq!(steps, 11);
         assert_eq!(communication_point(&e, steps, 10), 2.0);
         assert_eq!(communication_point(&e, steps, 11), 2.05);
+    }
+
+    #[test]
+    fn ranges_keep_the_extreme_samples_and_reject_non_finite_outputs() {
+        let mut ranges = [Range::EMPTY; OUTPUTS.len()];
+        record(&mut ranges, 0.0, [0.0, 5.0, 1.0]).unwrap();
+        record(&mut ranges, 1.0, [-1.0, 7.0, 1.0]).unwrap();
+        record(&mut ranges, 2.0, [2.0, 6.0, 1.0]).unwrap();
+        let sample = |time, value| Sample { time, value };
+        assert_eq!(
+            (ranges[0].min, ranges[0].max),
+            (sample(1.0, -1.0), sample(2.0, 2.0))
+        );
+        assert_eq!(ranges[1].max, sample(1.0, 7.0));
+        assert_eq!(ranges[2].max, sample(0.0, 1.0), "the first of equal peaks");
+        let error = record(&mut ranges, 3.0, [0.0, f64::NAN, 0.0]).unwrap_err();
+        assert_eq!(error.to_string(), "F_v1 is NaN at t = 3 s");
     }
 
     #[test]
