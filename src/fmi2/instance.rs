@@ -1,0 +1,407 @@
+//! One FMU instance: values, experiment, simulation and FMI state.
+//!
+//! Every method validates its arguments completely before it changes
+//! anything, so a rejected call leaves the instance as it was (and in the
+//! state it was in): the master may correct the call and go on.
+
+use super::logger::{Category, Logger};
+use super::state_machine::ModelState;
+use super::types::Status;
+use crate::model_description::{index_of, Causality, Kind, Variability, Variable, VARIABLES};
+use crate::model_description::{vr, DEFAULT_TOLERANCE};
+use crate::physics::excitation::{Excitation, LinearInput};
+use crate::physics::parameters::Parameters;
+use crate::simulation::{write_calculated_parameters, Simulation};
+use crate::values::Values;
+
+/// A failed call: the status to return and the message to log.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FmiError {
+    pub status: Status,
+    pub message: String,
+}
+
+impl FmiError {
+    pub fn error(message: impl Into<String>) -> Self {
+        Self {
+            status: Status::Error,
+            message: message.into(),
+        }
+    }
+}
+
+pub type FmiResult<T = ()> = Result<T, FmiError>;
+
+/// The experiment set up by `fmi2SetupExperiment`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Experiment {
+    tolerance: f64,
+    start_time: f64,
+    stop_time: Option<f64>,
+}
+
+impl Default for Experiment {
+    fn default() -> Self {
+        Self {
+            tolerance: DEFAULT_TOLERANCE,
+            start_time: 0.0,
+            stop_time: None,
+        }
+    }
+}
+
+/// Relative slack accepted between the master's communication point and the
+/// FMU's time (accumulated floating-point rounding of the master's clock).
+const TIME_SLACK: f64 = 1e-9;
+
+/// An FMU instance.
+#[derive(Debug)]
+pub struct Instance {
+    pub logger: Logger,
+    pub state: ModelState,
+    values: Values,
+    experiment: Experiment,
+    simulation: Option<Simulation>,
+    /// Set in Instantiated/InitializationMode when a value changed after the
+    /// simulation was last built from the values.
+    stale: bool,
+    terminated: bool,
+}
+
+impl Instance {
+    pub fn new(logger: Logger) -> Self {
+        Self {
+            logger,
+            state: ModelState::Instantiated,
+            values: Values::start(),
+            experiment: Experiment::default(),
+            simulation: None,
+            stale: true,
+            terminated: false,
+        }
+    }
+
+    /// Logs at the `logEvents` category.
+    fn event(&self, message: &str) {
+        self.logger.log(Status::Ok, Category::Events, message);
+    }
+
+    /// `fmi2Reset`: back to the state right after `fmi2Instantiate`.
+    pub fn reset(&mut self) {
+        self.state = ModelState::Instantiated;
+        self.values = Values::start();
+        self.experiment = Experiment::default();
+        self.simulation = None;
+        self.stale = true;
+        self.terminated = false;
+        self.event("reset to the instantiated state with start values");
+    }
+
+    pub fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start_time: f64,
+        stop_time: Option<f64>,
+    ) -> FmiResult {
+        if let Some(tol) = tolerance {
+            if !(tol > 0.0 && tol < 1.0) {
+                return Err(FmiError::error(format!(
+                    "tolerance = {tol} is invalid: it must be in (0, 1), e.g. 1e-4 (the \
+                     relative and absolute tolerance of the solver)"
+                )));
+            }
+        }
+        if !start_time.is_finite() {
+            return Err(FmiError::error(format!(
+                "startTime = {start_time} must be finite"
+            )));
+        }
+        if let Some(stop) = stop_time {
+            if stop.is_nan() || stop < start_time {
+                return Err(FmiError::error(format!(
+                    "stopTime = {stop} must be finite and not before startTime = {start_time}"
+                )));
+            }
+        }
+        self.experiment = Experiment {
+            tolerance: tolerance.unwrap_or(DEFAULT_TOLERANCE),
+            start_time,
+            stop_time,
+        };
+        self.stale = true;
+        self.event(&format!(
+            "experiment: tolerance {} ({}), start {start_time} s, stop {}",
+            self.experiment.tolerance,
+            if tolerance.is_some() {
+                "from the master"
+            } else {
+                "default"
+            },
+            stop_time.map_or("undefined".into(), |s| format!("{s} s")),
+        ));
+        Ok(())
+    }
+
+    /// Parameters from the current values, checked for consistency.
+    fn parameters(&self) -> FmiResult<Parameters> {
+        let p = Parameters::from_values(&self.values);
+        p.check().map_err(FmiError::error)?;
+        Ok(p)
+    }
+
+    /// Builds the simulation at the start time from the current values.
+    fn rebuild(&mut self) -> FmiResult {
+        let params = self.parameters()?;
+        let input = |vr| LinearInput {
+            value: self.values.real(vr),
+            rate: 0.0,
+            t_ref: self.experiment.start_time,
+        };
+        let excitation = Excitation {
+            x0: params.x0,
+            f: params.f,
+            x: input(vr::X),
+            psi: input(vr::PSI),
+        };
+        let sim = Simulation::new(
+            &params,
+            excitation,
+            self.experiment.tolerance,
+            self.experiment.start_time,
+        );
+        write_calculated_parameters(&params, &mut self.values);
+        sim.write_outputs(&mut self.values);
+        self.simulation = Some(sim);
+        self.stale = false;
+        Ok(())
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> FmiResult {
+        self.rebuild()?;
+        self.state = ModelState::InitializationMode;
+        self.event("entered initialization mode");
+        Ok(())
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> FmiResult {
+        if self.stale {
+            self.rebuild()?;
+        }
+        self.state = ModelState::StepComplete;
+        let p = Parameters::from_values(&self.values);
+        self.event(&format!(
+            "initialized: l_eq = {} m, l_v0 = {} m, f_natural = {} Hz",
+            p.l_eq(),
+            p.l_v0(),
+            p.f_natural()
+        ));
+        Ok(())
+    }
+
+    pub fn terminate(&mut self) {
+        self.state = ModelState::Terminated;
+        if let Some(sim) = &self.simulation {
+            let s = sim.stats();
+            self.event(&format!(
+                "terminated at t = {} s; solver: {} steps accepted, {} rejected, {} RHS evaluations",
+                sim.time(),
+                s.accepted,
+                s.rejected,
+                s.rhs_evals
+            ));
+        }
+    }
+
+    /// The simulation, which exists from initialization on.
+    fn simulation(&self) -> &Simulation {
+        self.simulation
+            .as_ref()
+            .expect("simulation exists after initialization")
+    }
+
+    pub fn do_step(&mut self, t: f64, h: f64) -> FmiResult<Status> {
+        let now = self.simulation().time();
+        if !(h > 0.0 && h.is_finite()) {
+            return Err(FmiError::error(format!(
+                "communicationStepSize = {h} is invalid: it must be positive and finite"
+            )));
+        }
+        let mismatch = (t - now).abs();
+        if mismatch.is_nan() || mismatch > TIME_SLACK * now.abs().max(1.0) {
+            return Err(FmiError::error(format!(
+                "currentCommunicationPoint = {t} s does not match the FMU's time {now} s: \
+                 step from the end of the previous step"
+            )));
+        }
+        let t_end = t + h;
+        if let Some(stop) = self.experiment.stop_time {
+            if t_end > stop + TIME_SLACK * stop.abs().max(1.0) {
+                return Err(FmiError::error(format!(
+                    "a step to {t_end} s would pass the stopTime {stop} s set in \
+                     fmi2SetupExperiment; use a shorter step or a later stopTime"
+                )));
+            }
+        }
+        let sim = self
+            .simulation
+            .as_mut()
+            .expect("simulation exists after initialization");
+        match sim.advance(t_end) {
+            Ok(()) => {
+                sim.write_outputs(&mut self.values);
+                Ok(Status::Ok)
+            }
+            Err(e) => {
+                sim.write_outputs(&mut self.values);
+                self.terminated = true;
+                self.state = ModelState::StepFailed;
+                Err(FmiError {
+                    status: Status::Discard,
+                    message: format!(
+                        "the step from {t} s to {t_end} s was not completed: {e}. Outputs \
+                         hold the last successful time {} s (fmi2GetRealStatus \
+                         fmi2LastSuccessfulTime); fmi2Terminated is true",
+                        sim.time()
+                    ),
+                })
+            }
+        }
+    }
+
+    /// `fmi2LastSuccessfulTime`.
+    pub fn last_successful_time(&self) -> f64 {
+        self.simulation().time()
+    }
+
+    /// `fmi2Terminated`: the simulation cannot go on.
+    pub fn is_terminated(&self) -> bool {
+        self.terminated
+    }
+
+    /// Resolves value references of one type to indices into [`VARIABLES`].
+    fn resolve(kind: Kind, vrs: &[u32], indices: &mut Vec<usize>) -> FmiResult {
+        indices.clear();
+        for &r in vrs {
+            let i = index_of(kind, r).ok_or_else(|| {
+                FmiError::error(format!(
+                    "value reference {r} is not a{} {} variable of this FMU (see \
+                     modelDescription.xml)",
+                    if kind == Kind::Integer { "n" } else { "" },
+                    kind.name()
+                ))
+            })?;
+            indices.push(i);
+        }
+        Ok(())
+    }
+
+    /// `fmi2GetReal/Integer/Boolean`: values as `f64`.
+    pub fn get(&mut self, kind: Kind, vrs: &[u32], out: &mut [f64]) -> FmiResult {
+        let mut indices = Vec::with_capacity(vrs.len());
+        Self::resolve(kind, vrs, &mut indices)?;
+        if self.stale {
+            self.rebuild()?;
+        }
+        // Outputs that depend directly on inputs reflect inputs set since the step.
+        if let Some(sim) = &self.simulation {
+            sim.write_outputs(&mut self.values);
+        }
+        for (o, &i) in out.iter_mut().zip(&indices) {
+            *o = self.values.at(i);
+        }
+        Ok(())
+    }
+
+    /// Why `variable` cannot be set to `value` now, if it cannot.
+    fn check_set(&self, variable: &Variable, value: f64) -> Result<(), String> {
+        let name = variable.name;
+        match variable.causality {
+            Causality::Output | Causality::CalculatedParameter | Causality::Local => {
+                return Err(format!(
+                    "{name} is {} and cannot be set",
+                    if variable.causality == Causality::Output {
+                        "an output"
+                    } else {
+                        "computed by the FMU"
+                    }
+                ));
+            }
+            Causality::Independent => return Err(format!("{name} is the independent variable")),
+            Causality::Parameter
+                if variable.variability == Variability::Fixed
+                    && !matches!(
+                        self.state,
+                        ModelState::Instantiated | ModelState::InitializationMode
+                    ) =>
+            {
+                return Err(format!(
+                    "{name} is a fixed parameter: set it before fmi2ExitInitializationMode \
+                     (or call fmi2Reset first)"
+                ));
+            }
+            _ => {}
+        }
+        if !value.is_finite() {
+            return Err(format!("{name} = {value} is not a finite number"));
+        }
+        let (lo, hi) = (
+            variable.min.unwrap_or(f64::NEG_INFINITY),
+            variable.max.unwrap_or(f64::INFINITY),
+        );
+        if value < lo || value > hi {
+            return Err(format!(
+                "{name} = {value} is outside its range [{lo}, {hi}]"
+            ));
+        }
+        if variable.causality == Causality::Parameter {
+            Parameters::check_value(variable.vr, value).map_err(|e| format!("{name} {e}"))?;
+        }
+        Ok(())
+    }
+
+    /// `fmi2SetReal/Integer/Boolean`: all values are checked before any is set.
+    pub fn set(&mut self, kind: Kind, vrs: &[u32], values: &[f64]) -> FmiResult {
+        let mut indices = Vec::with_capacity(vrs.len());
+        Self::resolve(kind, vrs, &mut indices)?;
+        for (&i, &value) in indices.iter().zip(values) {
+            self.check_set(&VARIABLES[i], value)
+                .map_err(FmiError::error)?;
+        }
+        for (&i, &value) in indices.iter().zip(values) {
+            self.values.set_at(i, value);
+        }
+        match self.state {
+            ModelState::StepComplete => self.apply_to_running_simulation(),
+            _ => self.stale = true,
+        }
+        Ok(())
+    }
+
+    /// Carries inputs and tunable parameters set between steps into the
+    /// running simulation.
+    fn apply_to_running_simulation(&mut self) {
+        let v = &self.values;
+        let (x, psi, x0, f) = (
+            v.real(vr::X),
+            v.real(vr::PSI),
+            v.real(vr::X0),
+            v.real(vr::F),
+        );
+        let sim = self
+            .simulation
+            .as_mut()
+            .expect("simulation exists after initialization");
+        let t = sim.time();
+        sim.excitation.x = LinearInput {
+            value: x,
+            rate: 0.0,
+            t_ref: t,
+        };
+        sim.excitation.psi = LinearInput {
+            value: psi,
+            rate: 0.0,
+            t_ref: t,
+        };
+        sim.set_harmonic(x0, f);
+    }
+}

@@ -1,0 +1,95 @@
+//! The fibre law (eq. 2) and the geometry of one straight fibre element.
+
+/// Planar vector.
+pub type Vec2 = [f64; 2];
+
+/// A tension-only axial spring-damper: a whole massless fibre (eq. 2), or one
+/// segment of a point-mass fibre chain.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FibreLaw {
+    /// Axial stiffness [N/m].
+    pub k: f64,
+    /// Axial damping coefficient [N s/m].
+    pub b: f64,
+    /// Unstretched length [m].
+    pub rest: f64,
+}
+
+impl FibreLaw {
+    /// Eq. 2: `F = [k (l − l0) + b dl/dt] · H(l − l0)`.
+    ///
+    /// The fibre carries force only while stretched (`H(0) = 0`). As in the
+    /// paper, the damping term may make the force of a stretched fibre that
+    /// shortens quickly negative.
+    #[inline]
+    pub fn tension(&self, length: f64, rate: f64) -> f64 {
+        let elongation = length - self.rest;
+        if elongation > 0.0 {
+            self.k * elongation + self.b * rate
+        } else {
+            0.0
+        }
+    }
+
+    /// Elastic energy stored at `length` [J] (zero when slack).
+    pub fn energy(&self, length: f64) -> f64 {
+        let e = (length - self.rest).max(0.0);
+        0.5 * self.k * e * e
+    }
+}
+
+/// A straight element from point `p` to point `q`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Element {
+    /// Length `|q − p|` [m].
+    pub length: f64,
+    /// Unit vector from `p` towards `q`.
+    pub unit: Vec2,
+    /// Rate of change of the length [m/s]: `unit · (q̇ − ṗ)`.
+    pub rate: f64,
+}
+
+impl Element {
+    /// The element between `p` (velocity `vp`) and `q` (velocity `vq`).
+    #[inline]
+    pub fn between(p: Vec2, vp: Vec2, q: Vec2, vq: Vec2) -> Self {
+        let r = [q[0] - p[0], q[1] - p[1]];
+        let length = r[0].hypot(r[1]);
+        let unit = [r[0] / length, r[1] / length];
+        let rate = unit[0] * (vq[0] - vp[0]) + unit[1] * (vq[1] - vp[1]);
+        Self { length, unit, rate }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn slack_fibre_carries_no_force() {
+        let law = FibreLaw {
+            k: 100.0,
+            b: 1.0,
+            rest: 1.0,
+        };
+        assert_eq!(law.tension(0.99, 5.0), 0.0);
+        assert_eq!(law.tension(1.0, 5.0), 0.0);
+        assert!((law.tension(1.01, 0.0) - 1.0).abs() < 1e-12);
+        // Eq. 2 as written: damping can push a stretched fibre's force below zero.
+        assert!(law.tension(1.01, -2.0) < 0.0);
+    }
+
+    #[test]
+    fn element_rate_is_length_derivative() {
+        let (p, vp, q, vq) = ([0.1, 0.2], [0.3, -0.1], [1.0, -0.5], [-0.2, 0.4]);
+        let e = Element::between(p, vp, q, vq);
+        let h = 1e-7;
+        let moved = Element::between(
+            [p[0] + h * vp[0], p[1] + h * vp[1]],
+            vp,
+            [q[0] + h * vq[0], q[1] + h * vq[1]],
+            vq,
+        );
+        assert!(((moved.length - e.length) / h - e.rate).abs() < 1e-6);
+    }
+}

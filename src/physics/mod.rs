@@ -1,0 +1,7 @@
+//! The physics of the fibre-driven inverted pendulum, independent of FMI.
+
+pub mod excitation;
+pub mod fibre;
+pub mod massless;
+pub mod parameters;
+pub mod pendulum;

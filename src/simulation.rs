@@ -1,0 +1,205 @@
+//! A running simulation of the model: state, time, excitation and solver.
+//! This is the co-simulation core; the FMI layer only drives it.
+
+use crate::model_description::vr;
+use crate::physics::excitation::Excitation;
+use crate::physics::massless::Massless;
+use crate::physics::parameters::Parameters;
+use crate::solver::{Dopri5, OdeSystem, SolverError, Stats, Tolerance};
+use crate::values::Values;
+
+/// Upper bound of attempted solver steps in one call of [`Simulation::advance`]:
+/// about a second of computation, so an absurdly stiff system fails instead of hanging.
+pub const MAX_STEPS_PER_ADVANCE: u64 = 2_000_000;
+
+/// The model and the excitation form the ODE the solver integrates.
+struct Rhs<'a> {
+    model: &'a Massless,
+    excitation: &'a Excitation,
+}
+
+impl OdeSystem for Rhs<'_> {
+    #[inline]
+    fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
+        self.model.derivatives(self.excitation, t, y, dy);
+    }
+}
+
+/// State of one simulation run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Simulation {
+    model: Massless,
+    pub excitation: Excitation,
+    t: f64,
+    y: Vec<f64>,
+    solver: Dopri5,
+}
+
+impl Simulation {
+    /// Starts at `t_start` from the initial state of `params`.
+    pub fn new(params: &Parameters, excitation: Excitation, tolerance: f64, t_start: f64) -> Self {
+        let model = Massless::new(params);
+        let y = model.initial_state().to_vec();
+        let solver = Dopri5::new(y.len(), Tolerance::uniform(tolerance));
+        Self {
+            model,
+            excitation,
+            t: t_start,
+            y,
+            solver,
+        }
+    }
+
+    /// Current time [s].
+    pub fn time(&self) -> f64 {
+        self.t
+    }
+
+    /// Current state vector.
+    pub fn state(&self) -> &[f64] {
+        &self.y
+    }
+
+    /// Solver work so far.
+    pub fn stats(&self) -> Stats {
+        self.solver.stats()
+    }
+
+    /// Replaces the tunable parameters `x0` and `f` (between steps).
+    pub fn set_harmonic(&mut self, x0: f64, f: f64) {
+        if (x0, f) != (self.excitation.x0, self.excitation.f) {
+            self.excitation.x0 = x0;
+            self.excitation.f = f;
+            self.solver.restart();
+        }
+    }
+
+    /// Integrates to exactly `t_end`. On error the state stays at the last
+    /// accepted solver step, whose time [`Self::time`] reports.
+    pub fn advance(&mut self, t_end: f64) -> Result<(), SolverError> {
+        let rhs = Rhs {
+            model: &self.model,
+            excitation: &self.excitation,
+        };
+        self.solver
+            .integrate(&rhs, &mut self.t, &mut self.y, t_end, MAX_STEPS_PER_ADVANCE)
+    }
+
+    /// Mechanical energy of the pendulum and fibres [J].
+    pub fn energy(&self) -> f64 {
+        self.model.energy(&self.excitation, self.t, &self.y)
+    }
+
+    /// Writes the outputs for the current time, state and inputs.
+    pub fn write_outputs(&self, values: &mut Values) {
+        let (phi, omega) = (self.y[0], self.y[1]);
+        let s = self.model.fibres(&self.excitation, self.t, phi, omega);
+        for (vr, value) in [
+            (vr::PHI, phi),
+            (vr::OMEGA, omega),
+            (vr::F_V1, s.f_v1),
+            (vr::F_V2, s.f_v2),
+            (vr::L_V1, s.fibre1.length),
+            (vr::L_V2, s.fibre2.length),
+            (vr::X_B, s.x_b),
+            (vr::X_C, s.x_c),
+        ] {
+            values.set_real(vr, value);
+        }
+    }
+}
+
+/// Writes the calculated parameters of `params`.
+pub fn write_calculated_parameters(params: &Parameters, values: &mut Values) {
+    values.set_real(vr::L_EQ, params.l_eq());
+    values.set_real(vr::L_V0, params.l_v0());
+    values.set_real(vr::F_NATURAL, params.f_natural());
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::excitation::LinearInput;
+
+    #[test]
+    fn energy_is_conserved_without_damping_and_excitation() {
+        let p = Parameters {
+            b_v: 0.0,
+            phi_start: 0.05,
+            ..Parameters::default()
+        };
+        let exc = Excitation {
+            x0: 0.0,
+            f: 5.0,
+            ..Default::default()
+        };
+        let mut sim = Simulation::new(&p, exc, 1e-9, 0.0);
+        let e0 = sim.energy();
+        let mut worst: f64 = 0.0;
+        for i in 1..=200 {
+            sim.advance(i as f64 * 0.01).unwrap();
+            worst = worst.max((sim.energy() - e0).abs());
+        }
+        // Free vibration of amplitude 0.05 rad stores ~4 J in the fibres; at
+        // tol 1e-9 the drift over 2 s (10 periods, 40 slack/taut switches) is
+        // far below 1e-6 of it.
+        let swing = p.equilibrium_stiffness() * 0.05 * 0.05 / 2.0;
+        assert!(worst < 1e-6 * swing, "energy drift {worst} J of {swing} J");
+    }
+
+    #[test]
+    fn free_vibration_has_the_natural_period() {
+        // Amplitude 1e-5 rad: the piecewise-linear fibre law shifts the
+        // frequency by about -0.29 x amplitude [rad] (measured 2.9e-4 at 1e-3,
+        // 2.9e-5 at 1e-4), here 3e-6.
+        let p = Parameters {
+            phi_start: 1e-5,
+            ..Parameters::default()
+        };
+        let exc = Excitation {
+            x0: 0.0,
+            f: 5.0,
+            ..Default::default()
+        };
+        let mut sim = Simulation::new(&p, exc, 1e-12, 0.0);
+        // Time the upward zero crossings of ω over 20 periods.
+        let (dt, mut crossings) = (1e-4, Vec::new());
+        let mut prev = sim.state()[1];
+        for i in 1..=40_000 {
+            sim.advance(i as f64 * dt).unwrap();
+            let w = sim.state()[1];
+            if prev < 0.0 && w >= 0.0 {
+                crossings.push(sim.time() - dt * w / (w - prev));
+            }
+            prev = w;
+        }
+        let periods = (crossings.len() - 1) as f64;
+        let f = periods / (crossings.last().unwrap() - crossings[0]);
+        // Damped frequency f_n sqrt(1 - ζ²), ζ = c/(2 sqrt(K I_A)) with the
+        // torsional damping c = b_v (a d/l_eq)² of the one taut fibre (ζ ≈ 0.008).
+        let lever = p.a * p.d / p.l_eq();
+        let zeta = p.b_v * lever * lever / (2.0 * (p.equilibrium_stiffness() * p.i_a).sqrt());
+        let expected = p.f_natural() * (1.0 - zeta * zeta).sqrt();
+        assert!((f / expected - 1.0).abs() < 1e-5, "{f} Hz vs {expected} Hz");
+    }
+
+    #[test]
+    fn input_x_shifts_both_anchors() {
+        let p = Parameters::default();
+        let exc = Excitation {
+            x0: 0.0,
+            f: 5.0,
+            x: LinearInput {
+                value: 0.01,
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        let sim = Simulation::new(&p, exc, 1e-4, 0.0);
+        let mut v = Values::start();
+        sim.write_outputs(&mut v);
+        assert_eq!((v.real(vr::X_B), v.real(vr::X_C)), (0.01, 0.01));
+        // B moves away from the pivot and C towards it: fibre 1 stretches, fibre 2 slackens.
+        assert!(v.real(vr::F_V1) > 0.0 && v.real(vr::F_V2) == 0.0);
+    }
+}
