@@ -64,6 +64,8 @@ pub struct Api {
         Boolean,
         Boolean,
     ) -> Component,
+    pub set_debug_logging:
+        unsafe extern "C" fn(Component, Boolean, libc::size_t, *const *const c_char) -> Status,
     pub setup_experiment:
         unsafe extern "C" fn(Component, Boolean, Real, Real, Boolean, Real) -> Status,
     pub enter_initialization_mode: unsafe extern "C" fn(Component) -> Status,
@@ -88,6 +90,7 @@ impl Api {
                 get_types_platform: library.symbol(c"fmi2GetTypesPlatform")?,
                 get_version: library.symbol(c"fmi2GetVersion")?,
                 instantiate: library.symbol(c"fmi2Instantiate")?,
+                set_debug_logging: library.symbol(c"fmi2SetDebugLogging")?,
                 setup_experiment: library.symbol(c"fmi2SetupExperiment")?,
                 enter_initialization_mode: library.symbol(c"fmi2EnterInitializationMode")?,
                 exit_initialization_mode: library.symbol(c"fmi2ExitInitializationMode")?,

@@ -11,6 +11,8 @@ pub struct ModelDescription {
     /// `CoSimulation/@modelIdentifier`: names the binary and the FMU.
     pub model_identifier: String,
     pub experiment: Experiment,
+    /// The names of the declared `LogCategories`.
+    pub log_categories: Vec<String>,
     variables: Vec<Variable>,
 }
 
@@ -37,6 +39,7 @@ impl ModelDescription {
         let mut model_identifier = None;
         let mut experiment = None;
         let mut variables = Vec::new();
+        let mut log_categories = Vec::new();
         // The ScalarVariable being read: its type is the first child element.
         let mut open_variable: Option<Variable> = None;
         loop {
@@ -65,6 +68,7 @@ impl ModelDescription {
                 }
                 b"CoSimulation" => model_identifier = Some(required(element, "modelIdentifier")?),
                 b"DefaultExperiment" => experiment = Some(Experiment::from_element(element)?),
+                b"Category" => log_categories.push(required(element, "name")?),
                 b"ScalarVariable" => {
                     let name = required(element, "name")?;
                     let vr = required(element, "valueReference")?;
@@ -94,6 +98,7 @@ impl ModelDescription {
             model_identifier: model_identifier
                 .ok_or_else(|| Error::new("no CoSimulation element: not a co-simulation FMU"))?,
             experiment: experiment.ok_or_else(|| Error::new("no DefaultExperiment element"))?,
+            log_categories,
             variables,
         })
     }
@@ -193,6 +198,8 @@ mod tests {
         let vr = |name| md.real_value_reference(name).unwrap();
         assert_eq!([vr("phi"), vr("F_v1"), vr("F_v2")], [10, 12, 13]);
         assert_eq!(vr("f_natural"), 202);
+        assert_eq!(md.log_categories.len(), 5);
+        assert!(md.log_categories.iter().any(|c| c == "logCalls"));
     }
 
     #[test]

@@ -17,6 +17,10 @@ use std::time::{Duration, Instant};
 /// The outputs read after every step, in this order.
 pub const OUTPUTS: [&str; 3] = ["phi", "F_v1", "F_v2"];
 
+/// Log categories switched off after instantiating with logging on, where declared: they log
+/// every call, which would flood stderr and slow the loop down.
+const VERBOSE_LOG_CATEGORIES: [&str; 1] = ["logCalls"];
+
 /// What one run over the DefaultExperiment produced.
 pub struct Report {
     pub experiment: Experiment,
@@ -94,6 +98,13 @@ fn simulate(
 ) -> Result<Report> {
     let experiment = model.experiment;
     let mut instance = Instance::new(api, &model.model_identifier, &model.guid, resource_uri)?;
+    let verbose: Vec<&str> = (model.log_categories.iter())
+        .map(String::as_str)
+        .filter(|c| VERBOSE_LOG_CATEGORIES.contains(c))
+        .collect();
+    if !verbose.is_empty() {
+        instance.set_debug_logging(false, &verbose)?;
+    }
     instance.setup_experiment(&experiment)?;
     instance.call("fmi2EnterInitializationMode", api.enter_initialization_mode)?;
     instance.call("fmi2ExitInitializationMode", api.exit_initialization_mode)?;
@@ -232,6 +243,20 @@ impl<'a> Instance<'a> {
             _callbacks: callbacks,
             _strings: [name, guid, resource_uri],
         })
+    }
+
+    fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<()> {
+        let names = (categories.iter())
+            .map(|c| CString::new(*c).context("log category"))
+            .collect::<Result<Vec<_>>>()?;
+        let pointers: Vec<*const c_char> = names.iter().map(|c| c.as_ptr()).collect();
+        let on = if on { fmi2::TRUE } else { fmi2::FALSE };
+        // SAFETY: `component` is live; `pointers` holds `len` valid C strings, all alive (in
+        // `names`) for the call.
+        let status = unsafe {
+            (self.api.set_debug_logging)(self.component, on, pointers.len(), pointers.as_ptr())
+        };
+        self.check(status, format_args!("fmi2SetDebugLogging({categories:?})"))
     }
 
     fn setup_experiment(&mut self, e: &Experiment) -> Result<()> {
