@@ -98,7 +98,9 @@ fn simulate(
 ) -> Result<Report> {
     let experiment = model.experiment;
     let mut instance = Instance::new(api, &model.model_identifier, &model.guid, resource_uri)?;
-    let verbose: Vec<&str> = (model.log_categories.iter())
+    let verbose: Vec<&str> = model
+        .log_categories
+        .iter()
         .map(String::as_str)
         .filter(|c| VERBOSE_LOG_CATEGORIES.contains(c))
         .collect();
@@ -126,6 +128,7 @@ fn simulate(
     }
     let wall_time = began.elapsed();
     instance.call("fmi2Terminate", api.terminate)?;
+    drop(instance); // fmi2FreeInstance
     Ok(Report {
         experiment,
         steps,
@@ -246,7 +249,8 @@ impl<'a> Instance<'a> {
     }
 
     fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<()> {
-        let names = (categories.iter())
+        let names = categories
+            .iter()
             .map(|c| CString::new(*c).context("log category"))
             .collect::<Result<Vec<_>>>()?;
         let pointers: Vec<*const c_char> = names.iter().map(|c| c.as_ptr()).collect();
