@@ -43,7 +43,7 @@
     <Category name="logStatusDiscard" description="Steps the solver could not complete (fmi2Discard)"/>
     <Category name="logStatusWarning" description="Warnings: results that may not be what the master expects"/>
     <Category name="logEvents" description="Life cycle: instantiation, initialization, reset, termination, solver statistics"/>
-    <Category name="logCalls" description="Every FMI function call with its arguments (verbose)"/>
+    <Category name="logCalls" description="Every FMI function call with its arguments (verbose; enabled only through fmi2SetDebugLogging, not by loggingOn)"/>
   </LogCategories>
 
   <DefaultExperiment startTime="0" stopTime="10" tolerance="1e-4" stepSize="1e-3"/>

@@ -5,7 +5,8 @@
 //! is on for their category (`fmi2Instantiate(loggingOn)`,
 //! `fmi2SetDebugLogging`). Messages are formatted here and passed as the
 //! format string with every `%` doubled, so a printf-style master prints
-//! them verbatim.
+//! them verbatim. `loggingOn` of `fmi2Instantiate` enables every category but
+//! the verbose `logCalls`, which `fmi2SetDebugLogging` enables on request.
 
 use super::types::{CallbackLogger, Fmi2ComponentEnvironment, Status};
 use crate::model_description::LOG_CATEGORIES;
@@ -76,7 +77,8 @@ impl Logger {
             callback,
             environment,
             instance_name: to_c_string(instance_name),
-            enabled: [logging_on; Category::ALL.len()],
+            // logCalls floods the log: only an explicit fmi2SetDebugLogging enables it.
+            enabled: Category::ALL.map(|c| logging_on && c != Category::Calls),
         }
     }
 

@@ -1,0 +1,65 @@
+//! The code serves every variable of modelDescription.xml: each output and
+//! calculated parameter is computed, and each parameter and input reaches
+//! the model. A variable added to the XML but not handled fails here.
+
+mod common;
+use common::{Slave, OK};
+use fibre_pendulum::model_description::{Causality, Kind, VARIABLES};
+
+fn computed() -> impl Iterator<Item = &'static str> {
+    VARIABLES
+        .iter()
+        .filter(|v| {
+            matches!(
+                v.causality,
+                Causality::Output | Causality::CalculatedParameter
+            )
+        })
+        .map(|v| v.name)
+}
+
+#[test]
+fn every_output_and_calculated_parameter_is_computed() {
+    let s = Slave::new();
+    s.init(1e-6);
+    s.run(1e-3, 100);
+    for name in computed() {
+        assert!(s.get(name).is_finite(), "{name} is not computed");
+    }
+}
+
+/// All computed values after 0.2 s with `name` changed from its start value.
+fn response(name: &str, value: Option<f64>) -> Vec<f64> {
+    let s = Slave::new();
+    if let Some(v) = value {
+        assert_eq!(s.set(name, v), OK, "{name} = {v}: {}", s.last_message());
+    }
+    s.init(1e-8);
+    s.run(1e-3, 200);
+    computed().map(|n| s.get(n)).collect()
+}
+
+#[test]
+fn every_parameter_and_input_reaches_the_model() {
+    let base = response("", None);
+    for v in VARIABLES
+        .iter()
+        .filter(|v| matches!(v.causality, Causality::Parameter | Causality::Input))
+    {
+        assert_eq!(
+            v.kind,
+            Kind::Real,
+            "extend this test for {:?} variables",
+            v.kind
+        );
+        let start = v.start.expect("parameters and inputs have start values");
+        // A 5 % change, or a small value for a zero start (within every range).
+        let changed = if start == 0.0 { 0.01 } else { start * 1.05 };
+        assert_ne!(
+            response(v.name, Some(changed)),
+            base,
+            "{} has no effect",
+            v.name
+        );
+    }
+}
