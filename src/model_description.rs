@@ -63,9 +63,3 @@ include!(concat!(env!("OUT_DIR"), "/model_description.rs"));
 pub fn index_of(kind: Kind, vr: u32) -> Option<usize> {
     VARIABLES.iter().position(|v| v.kind == kind && v.vr == vr)
 }
-
-/// Index into [`VARIABLES`] of a variable that the generated `vr` constants
-/// guarantee to exist.
-pub fn index_of_real(vr: u32) -> usize {
-    index_of(Kind::Real, vr).expect("value reference generated from the model description")
-}

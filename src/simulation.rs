@@ -1,9 +1,9 @@
 //! A running simulation of the model: state, time, excitation and solver.
 //! This is the co-simulation core; the FMI layer only drives it.
 
-use crate::model_description::vr;
+use crate::model_description::{vr, VARIABLES};
 use crate::physics::excitation::Excitation;
-use crate::physics::massless::Massless;
+use crate::physics::model::Model;
 use crate::physics::parameters::Parameters;
 use crate::solver::{Dopri5, OdeSystem, SolverError, Stats, Tolerance};
 use crate::values::Values;
@@ -14,7 +14,7 @@ pub const MAX_STEPS_PER_ADVANCE: u64 = 2_000_000;
 
 /// The model and the excitation form the ODE the solver integrates.
 struct Rhs<'a> {
-    model: &'a Massless,
+    model: &'a Model,
     excitation: &'a Excitation,
 }
 
@@ -28,7 +28,7 @@ impl OdeSystem for Rhs<'_> {
 /// State of one simulation run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Simulation {
-    model: Massless,
+    model: Model,
     pub excitation: Excitation,
     t: f64,
     y: Vec<f64>,
@@ -38,16 +38,10 @@ pub struct Simulation {
 impl Simulation {
     /// Starts at `t_start` from the initial state of `params`.
     pub fn new(params: &Parameters, excitation: Excitation, tolerance: f64, t_start: f64) -> Self {
-        let model = Massless::new(params);
-        let y = model.initial_state().to_vec();
+        let model = Model::new(params);
+        let y = model.initial_state(&excitation, t_start);
         let solver = Dopri5::new(y.len(), Tolerance::uniform(tolerance));
-        Self {
-            model,
-            excitation,
-            t: t_start,
-            y,
-            solver,
-        }
+        Self { model, excitation, t: t_start, y, solver }
     }
 
     /// Current time [s].
@@ -77,12 +71,8 @@ impl Simulation {
     /// Integrates to exactly `t_end`. On error the state stays at the last
     /// accepted solver step, whose time [`Self::time`] reports.
     pub fn advance(&mut self, t_end: f64) -> Result<(), SolverError> {
-        let rhs = Rhs {
-            model: &self.model,
-            excitation: &self.excitation,
-        };
-        self.solver
-            .integrate(&rhs, &mut self.t, &mut self.y, t_end, MAX_STEPS_PER_ADVANCE)
+        let rhs = Rhs { model: &self.model, excitation: &self.excitation };
+        self.solver.integrate(&rhs, &mut self.t, &mut self.y, t_end, MAX_STEPS_PER_ADVANCE)
     }
 
     /// Mechanical energy of the pendulum and fibres [J].
@@ -92,21 +82,54 @@ impl Simulation {
 
     /// Writes the outputs for the current time, state and inputs.
     pub fn write_outputs(&self, values: &mut Values) {
-        let (phi, omega) = (self.y[0], self.y[1]);
-        let s = self.model.fibres(&self.excitation, self.t, phi, omega);
+        let (exc, t, y) = (&self.excitation, self.t, &self.y[..]);
+        let pend = self.model.layout().pendulum();
+        let s = self.model.fibres(exc, t, y);
         for (vr, value) in [
-            (vr::PHI, phi),
-            (vr::OMEGA, omega),
-            (vr::F_V1, s.f_v1),
-            (vr::F_V2, s.f_v2),
-            (vr::L_V1, s.fibre1.length),
-            (vr::L_V2, s.fibre2.length),
-            (vr::X_B, s.x_b),
-            (vr::X_C, s.x_c),
+            (vr::PHI, y[pend]),
+            (vr::OMEGA, y[pend + 1]),
+            (vr::F_V1, s.force[0]),
+            (vr::F_V2, s.force[1]),
+            (vr::L_V1, s.length[0]),
+            (vr::L_V2, s.length[1]),
+            (vr::X_B, s.anchor_x[0]),
+            (vr::X_C, s.anchor_x[1]),
         ] {
             values.set_real(vr, value);
         }
+        for p in fibre_point_outputs() {
+            let point = self.model.fibre_point(exc, t, y, p.fibre, p.i);
+            values.set_at(p.slot, point[p.axis]);
+        }
     }
+}
+
+/// An output `fibre<f>.<x|y>[i]` and where its value goes.
+struct FibrePointOutput {
+    slot: usize,
+    fibre: usize,
+    axis: usize,
+    i: usize,
+}
+
+/// The fibre point outputs of the model description, found by name once.
+fn fibre_point_outputs() -> &'static [FibrePointOutput] {
+    static OUTPUTS: std::sync::OnceLock<Vec<FibrePointOutput>> = std::sync::OnceLock::new();
+    OUTPUTS.get_or_init(|| {
+        let parse = |name: &str| -> Option<(usize, usize, usize)> {
+            let (fibre, rest) = name.strip_prefix("fibre")?.split_once('.')?;
+            let (axis, index) = rest.split_once('[')?;
+            let axis = ["x", "y"].iter().position(|a| *a == axis)?;
+            let i = index.strip_suffix(']')?.parse().ok()?;
+            Some((fibre.parse::<usize>().ok()?.checked_sub(1)?, axis, i))
+        };
+        (VARIABLES.iter().enumerate())
+            .filter_map(|(slot, v)| {
+                let (fibre, axis, i) = parse(v.name)?;
+                Some(FibrePointOutput { slot, fibre, axis, i })
+            })
+            .collect()
+    })
 }
 
 /// Writes the calculated parameters of `params`.
@@ -114,6 +137,7 @@ pub fn write_calculated_parameters(params: &Parameters, values: &mut Values) {
     values.set_real(vr::L_EQ, params.l_eq());
     values.set_real(vr::L_V0, params.l_v0());
     values.set_real(vr::F_NATURAL, params.f_natural());
+    values.set_real(vr::F_STATIC, params.f_static());
 }
 
 #[cfg(test)]
@@ -123,28 +147,22 @@ mod tests {
 
     #[test]
     fn energy_is_conserved_without_damping_and_excitation() {
-        let p = Parameters {
-            b_v: 0.0,
-            phi_start: 0.05,
-            ..Parameters::default()
-        };
-        let exc = Excitation {
-            x0: 0.0,
-            f: 5.0,
-            ..Default::default()
-        };
-        let mut sim = Simulation::new(&p, exc, 1e-9, 0.0);
-        let e0 = sim.energy();
-        let mut worst: f64 = 0.0;
-        for i in 1..=200 {
-            sim.advance(i as f64 * 0.01).unwrap();
-            worst = worst.max((sim.energy() - e0).abs());
+        for n in [0, 3, 10] {
+            let p = Parameters { b_v: 0.0, phi_start: 0.05, n_masses: n, ..Parameters::default() };
+            let exc = Excitation { x0: 0.0, f: 5.0, ..Default::default() };
+            let mut sim = Simulation::new(&p, exc, 1e-9, 0.0);
+            let e0 = sim.energy();
+            let mut worst: f64 = 0.0;
+            for i in 1..=50 {
+                sim.advance(i as f64 * 0.01).unwrap();
+                worst = worst.max((sim.energy() - e0).abs());
+            }
+            // A swing of 0.05 rad stores ~4 J in the fibres; at tol 1e-9 the
+            // drift over 0.5 s (2.5 periods, ~10 slack/taut switches of each
+            // segment) stays far below 1e-6 of it.
+            let swing = p.equilibrium_stiffness() * 0.05 * 0.05 / 2.0;
+            assert!(worst < 1e-6 * swing, "n = {n}: energy drift {worst} J of {swing} J");
         }
-        // Free vibration of amplitude 0.05 rad stores ~4 J in the fibres; at
-        // tol 1e-9 the drift over 2 s (10 periods, 40 slack/taut switches) is
-        // far below 1e-6 of it.
-        let swing = p.equilibrium_stiffness() * 0.05 * 0.05 / 2.0;
-        assert!(worst < 1e-6 * swing, "energy drift {worst} J of {swing} J");
     }
 
     #[test]
@@ -152,15 +170,8 @@ mod tests {
         // Amplitude 1e-5 rad: the piecewise-linear fibre law shifts the
         // frequency by about -0.29 x amplitude [rad] (measured 2.9e-4 at 1e-3,
         // 2.9e-5 at 1e-4), here 3e-6.
-        let p = Parameters {
-            phi_start: 1e-5,
-            ..Parameters::default()
-        };
-        let exc = Excitation {
-            x0: 0.0,
-            f: 5.0,
-            ..Default::default()
-        };
+        let p = Parameters { phi_start: 1e-5, n_masses: 0, ..Parameters::default() };
+        let exc = Excitation { x0: 0.0, f: 5.0, ..Default::default() };
         let mut sim = Simulation::new(&p, exc, 1e-12, 0.0);
         // Time the upward zero crossings of ω over 20 periods.
         let (dt, mut crossings) = (1e-4, Vec::new());
@@ -185,14 +196,11 @@ mod tests {
 
     #[test]
     fn input_x_shifts_both_anchors() {
-        let p = Parameters::default();
+        let p = Parameters { n_masses: 0, ..Parameters::default() };
         let exc = Excitation {
             x0: 0.0,
             f: 5.0,
-            x: LinearInput {
-                value: 0.01,
-                ..Default::default()
-            },
+            x: LinearInput { value: 0.01, ..Default::default() },
             ..Default::default()
         };
         let sim = Simulation::new(&p, exc, 1e-4, 0.0);

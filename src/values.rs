@@ -1,6 +1,6 @@
 //! The values of all model variables, one slot per `ScalarVariable`.
 
-use crate::model_description::{index_of_real, VARIABLES};
+use crate::model_description::{index_of, Kind, VARIABLES};
 
 /// Current values of all variables, indexed like [`VARIABLES`].
 ///
@@ -21,12 +21,7 @@ impl Default for Values {
 impl Values {
     /// All variables at their start values.
     pub fn start() -> Self {
-        Self {
-            slots: VARIABLES
-                .iter()
-                .map(|v| v.start.unwrap_or(f64::NAN))
-                .collect(),
-        }
+        Self { slots: VARIABLES.iter().map(|v| v.start.unwrap_or(f64::NAN)).collect() }
     }
 
     /// Value of the slot `index` of [`VARIABLES`].
@@ -39,13 +34,28 @@ impl Values {
         self.slots[index] = value;
     }
 
+    /// Slot of a variable that the generated `vr::` constants guarantee to exist.
+    fn slot(kind: Kind, vr: u32) -> usize {
+        index_of(kind, vr).expect("value reference generated from the model description")
+    }
+
     /// Value of the Real variable with value reference `vr` (a `vr::` constant).
     pub fn real(&self, vr: u32) -> f64 {
-        self.slots[index_of_real(vr)]
+        self.slots[Self::slot(Kind::Real, vr)]
+    }
+
+    /// Value of the Integer variable `vr`.
+    pub fn integer(&self, vr: u32) -> i64 {
+        self.slots[Self::slot(Kind::Integer, vr)] as i64
+    }
+
+    /// Value of the Boolean variable `vr`.
+    pub fn boolean(&self, vr: u32) -> bool {
+        self.slots[Self::slot(Kind::Boolean, vr)] != 0.0
     }
 
     /// Sets the Real variable with value reference `vr` (a `vr::` constant).
     pub fn set_real(&mut self, vr: u32, value: f64) {
-        self.slots[index_of_real(vr)] = value;
+        self.slots[Self::slot(Kind::Real, vr)] = value;
     }
 }

@@ -9,12 +9,7 @@ use fibre_pendulum::model_description::{Causality, Kind, VARIABLES};
 fn computed() -> impl Iterator<Item = &'static str> {
     VARIABLES
         .iter()
-        .filter(|v| {
-            matches!(
-                v.causality,
-                Causality::Output | Causality::CalculatedParameter
-            )
-        })
+        .filter(|v| matches!(v.causality, Causality::Output | Causality::CalculatedParameter))
         .map(|v| v.name)
 }
 
@@ -32,7 +27,7 @@ fn every_output_and_calculated_parameter_is_computed() {
 fn response(name: &str, value: Option<f64>) -> Vec<f64> {
     let s = Slave::new();
     if let Some(v) = value {
-        assert_eq!(s.set(name, v), OK, "{name} = {v}: {}", s.last_message());
+        assert_eq!(s.set_any(name, v), OK, "{name} = {v}: {}", s.last_message());
     }
     s.init(1e-8);
     s.run(1e-3, 200);
@@ -42,24 +37,17 @@ fn response(name: &str, value: Option<f64>) -> Vec<f64> {
 #[test]
 fn every_parameter_and_input_reaches_the_model() {
     let base = response("", None);
-    for v in VARIABLES
-        .iter()
-        .filter(|v| matches!(v.causality, Causality::Parameter | Causality::Input))
+    for v in
+        VARIABLES.iter().filter(|v| matches!(v.causality, Causality::Parameter | Causality::Input))
     {
-        assert_eq!(
-            v.kind,
-            Kind::Real,
-            "extend this test for {:?} variables",
-            v.kind
-        );
         let start = v.start.expect("parameters and inputs have start values");
-        // A 5 % change, or a small value for a zero start (within every range).
-        let changed = if start == 0.0 { 0.01 } else { start * 1.05 };
-        assert_ne!(
-            response(v.name, Some(changed)),
-            base,
-            "{} has no effect",
-            v.name
-        );
+        let changed = match v.kind {
+            // A 5 % change, or a small value for a zero start (within every range).
+            Kind::Real if start == 0.0 => 0.01,
+            Kind::Real => start * 1.05,
+            Kind::Integer => start - 1.0,
+            Kind::Boolean => 1.0 - start,
+        };
+        assert_ne!(response(v.name, Some(changed)), base, "{} has no effect", v.name);
     }
 }

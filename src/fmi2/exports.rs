@@ -35,18 +35,14 @@ unsafe fn with_instance(
         instance.logger.log(Status::Ok, Category::Calls, &text);
     }
     if let Err(message) = call.check(instance.state) {
-        instance
-            .logger
-            .log(Status::Error, Category::StatusError, &message);
+        instance.logger.log(Status::Error, Category::StatusError, &message);
         return Status::Error.code();
     }
     match catch_unwind(AssertUnwindSafe(|| body(instance))) {
         Ok(Ok(status)) => status.code(),
         Ok(Err(FmiError { status, message })) => {
             let text = format!("{}: {message}", call.name());
-            instance
-                .logger
-                .log(status, Category::of_status(status), &text);
+            instance.logger.log(status, Category::of_status(status), &text);
             status.code()
         }
         Err(panic) => {
@@ -61,9 +57,7 @@ unsafe fn with_instance(
                  fmi2Reset or fmi2FreeInstance. Please report this as a bug.",
                 call.name()
             );
-            instance
-                .logger
-                .log(Status::Error, Category::StatusError, &text);
+            instance.logger.log(Status::Error, Category::StatusError, &text);
             Status::Error.code()
         }
     }
@@ -158,11 +152,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
     let result = catch_unwind(|| {
         // SAFETY: string arguments are NULL or NUL-terminated by the FMI contract.
         let (name, guid, resources) = unsafe {
-            (
-                string_arg(instance_name),
-                string_arg(fmu_guid),
-                string_arg(fmu_resource_location),
-            )
+            (string_arg(instance_name), string_arg(fmu_guid), string_arg(fmu_resource_location))
         };
         let logger = Logger::new(
             functions.logger,
@@ -245,14 +235,10 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
         // SAFETY: `categories` holds `n_categories` pointers by the FMI contract.
         let raw = unsafe { slice(categories, n_categories, "categories") }?;
         // SAFETY: each entry is NULL or NUL-terminated.
-        let names: Vec<String> = raw
-            .iter()
-            .map(|&s| unsafe { string_arg(s) }.unwrap_or_default())
-            .collect();
+        let names: Vec<String> =
+            raw.iter().map(|&s| unsafe { string_arg(s) }.unwrap_or_default()).collect();
         let names: Vec<&str> = names.iter().map(String::as_str).collect();
-        i.logger
-            .set_debug_logging(logging_on != FMI2_FALSE, &names)
-            .map_err(FmiError::error)
+        i.logger.set_debug_logging(logging_on != FMI2_FALSE, &names).map_err(FmiError::error)
     };
     let describe = || format!("loggingOn = {logging_on}, nCategories = {n_categories}");
     // SAFETY: `c` is a live instance by the FMI contract.
@@ -411,11 +397,7 @@ pub unsafe extern "C" fn fmi2GetInteger(
     value: *mut Fmi2Integer,
 ) -> Fmi2Status {
     // SAFETY: forwarded FMI contract.
-    unsafe {
-        get_values(c, Call::GetInteger, Kind::Integer, vr, nvr, value, |v| {
-            v as Fmi2Integer
-        })
-    }
+    unsafe { get_values(c, Call::GetInteger, Kind::Integer, vr, nvr, value, |v| v as Fmi2Integer) }
 }
 
 /// # Safety
@@ -449,17 +431,10 @@ pub unsafe extern "C" fn fmi2GetString(
     _value: *mut Fmi2String,
 ) -> Fmi2Status {
     // SAFETY: `vr` holds `nvr` references by the FMI contract.
-    let first = unsafe { slice(vr, nvr, "vr") }
-        .ok()
-        .and_then(|v| v.first().copied());
+    let first = unsafe { slice(vr, nvr, "vr") }.ok().and_then(|v| v.first().copied());
     // SAFETY: `c` is a live instance by the FMI contract.
     unsafe {
-        with_instance_ok(
-            c,
-            Call::GetString,
-            || format!("nvr = {nvr}"),
-            |_| no_strings(first),
-        )
+        with_instance_ok(c, Call::GetString, || format!("nvr = {nvr}"), |_| no_strings(first))
     }
 }
 
@@ -486,17 +461,7 @@ pub unsafe extern "C" fn fmi2SetInteger(
     value: *const Fmi2Integer,
 ) -> Fmi2Status {
     // SAFETY: forwarded FMI contract.
-    unsafe {
-        set_values(
-            c,
-            Call::SetInteger,
-            Kind::Integer,
-            vr,
-            nvr,
-            value,
-            f64::from,
-        )
-    }
+    unsafe { set_values(c, Call::SetInteger, Kind::Integer, vr, nvr, value, f64::from) }
 }
 
 /// # Safety
@@ -530,17 +495,10 @@ pub unsafe extern "C" fn fmi2SetString(
     _value: *const Fmi2String,
 ) -> Fmi2Status {
     // SAFETY: `vr` holds `nvr` references by the FMI contract.
-    let first = unsafe { slice(vr, nvr, "vr") }
-        .ok()
-        .and_then(|v| v.first().copied());
+    let first = unsafe { slice(vr, nvr, "vr") }.ok().and_then(|v| v.first().copied());
     // SAFETY: `c` is a live instance by the FMI contract.
     unsafe {
-        with_instance_ok(
-            c,
-            Call::SetString,
-            || format!("nvr = {nvr}"),
-            |_| no_strings(first),
-        )
+        with_instance_ok(c, Call::SetString, || format!("nvr = {nvr}"), |_| no_strings(first))
     }
 }
 
@@ -565,9 +523,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
 ) -> Fmi2Status {
     // SAFETY: `c` is a live instance by the FMI contract.
     unsafe {
-        with_instance_ok(c, Call::GetFmuState, String::new, |_| {
-            unsupported("canGetAndSetFMUstate")
-        })
+        with_instance_ok(c, Call::GetFmuState, String::new, |_| unsupported("canGetAndSetFMUstate"))
     }
 }
 
@@ -577,9 +533,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
 pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, _state: Fmi2FmuState) -> Fmi2Status {
     // SAFETY: `c` is a live instance by the FMI contract.
     unsafe {
-        with_instance_ok(c, Call::SetFmuState, String::new, |_| {
-            unsupported("canGetAndSetFMUstate")
-        })
+        with_instance_ok(c, Call::SetFmuState, String::new, |_| unsupported("canGetAndSetFMUstate"))
     }
 }
 

@@ -23,10 +23,7 @@ pub struct FmiError {
 
 impl FmiError {
     pub fn error(message: impl Into<String>) -> Self {
-        Self {
-            status: Status::Error,
-            message: message.into(),
-        }
+        Self { status: Status::Error, message: message.into() }
     }
 }
 
@@ -42,11 +39,7 @@ struct Experiment {
 
 impl Default for Experiment {
     fn default() -> Self {
-        Self {
-            tolerance: DEFAULT_TOLERANCE,
-            start_time: 0.0,
-            stop_time: None,
-        }
+        Self { tolerance: DEFAULT_TOLERANCE, start_time: 0.0, stop_time: None }
     }
 }
 
@@ -112,9 +105,7 @@ impl Instance {
             }
         }
         if !start_time.is_finite() {
-            return Err(FmiError::error(format!(
-                "startTime = {start_time} must be finite"
-            )));
+            return Err(FmiError::error(format!("startTime = {start_time} must be finite")));
         }
         if let Some(stop) = stop_time {
             if stop.is_nan() || stop < start_time {
@@ -123,20 +114,13 @@ impl Instance {
                 )));
             }
         }
-        self.experiment = Experiment {
-            tolerance: tolerance.unwrap_or(DEFAULT_TOLERANCE),
-            start_time,
-            stop_time,
-        };
+        self.experiment =
+            Experiment { tolerance: tolerance.unwrap_or(DEFAULT_TOLERANCE), start_time, stop_time };
         self.stale = true;
         self.event(&format!(
             "experiment: tolerance {} ({}), start {start_time} s, stop {}",
             self.experiment.tolerance,
-            if tolerance.is_some() {
-                "from the master"
-            } else {
-                "default"
-            },
+            if tolerance.is_some() { "from the master" } else { "default" },
             stop_time.map_or("undefined".into(), |s| format!("{s} s")),
         ));
         Ok(())
@@ -157,12 +141,8 @@ impl Instance {
             rate: 0.0,
             t_ref: self.experiment.start_time,
         };
-        let excitation = Excitation {
-            x0: params.x0,
-            f: params.f,
-            x: input(vr::X),
-            psi: input(vr::PSI),
-        };
+        let excitation =
+            Excitation { x0: params.x0, f: params.f, x: input(vr::X), psi: input(vr::PSI) };
         let sim = Simulation::new(
             &params,
             excitation,
@@ -214,9 +194,7 @@ impl Instance {
 
     /// The simulation, which exists from initialization on.
     fn simulation(&self) -> &Simulation {
-        self.simulation
-            .as_ref()
-            .expect("simulation exists after initialization")
+        self.simulation.as_ref().expect("simulation exists after initialization")
     }
 
     pub fn do_step(&mut self, t: f64, h: f64) -> FmiResult<Status> {
@@ -242,10 +220,7 @@ impl Instance {
                 )));
             }
         }
-        let sim = self
-            .simulation
-            .as_mut()
-            .expect("simulation exists after initialization");
+        let sim = self.simulation.as_mut().expect("simulation exists after initialization");
         match sim.advance(t_end) {
             Ok(()) => {
                 sim.write_outputs(&mut self.values);
@@ -344,14 +319,10 @@ impl Instance {
         if !value.is_finite() {
             return Err(format!("{name} = {value} is not a finite number"));
         }
-        let (lo, hi) = (
-            variable.min.unwrap_or(f64::NEG_INFINITY),
-            variable.max.unwrap_or(f64::INFINITY),
-        );
+        let (lo, hi) =
+            (variable.min.unwrap_or(f64::NEG_INFINITY), variable.max.unwrap_or(f64::INFINITY));
         if value < lo || value > hi {
-            return Err(format!(
-                "{name} = {value} is outside its range [{lo}, {hi}]"
-            ));
+            return Err(format!("{name} = {value} is outside its range [{lo}, {hi}]"));
         }
         if variable.causality == Causality::Parameter {
             Parameters::check_value(variable.vr, value).map_err(|e| format!("{name} {e}"))?;
@@ -364,8 +335,7 @@ impl Instance {
         let mut indices = Vec::with_capacity(vrs.len());
         Self::resolve(kind, vrs, &mut indices)?;
         for (&i, &value) in indices.iter().zip(values) {
-            self.check_set(&VARIABLES[i], value)
-                .map_err(FmiError::error)?;
+            self.check_set(&VARIABLES[i], value).map_err(FmiError::error)?;
         }
         for (&i, &value) in indices.iter().zip(values) {
             self.values.set_at(i, value);
@@ -381,27 +351,11 @@ impl Instance {
     /// running simulation.
     fn apply_to_running_simulation(&mut self) {
         let v = &self.values;
-        let (x, psi, x0, f) = (
-            v.real(vr::X),
-            v.real(vr::PSI),
-            v.real(vr::X0),
-            v.real(vr::F),
-        );
-        let sim = self
-            .simulation
-            .as_mut()
-            .expect("simulation exists after initialization");
+        let (x, psi, x0, f) = (v.real(vr::X), v.real(vr::PSI), v.real(vr::X0), v.real(vr::F));
+        let sim = self.simulation.as_mut().expect("simulation exists after initialization");
         let t = sim.time();
-        sim.excitation.x = LinearInput {
-            value: x,
-            rate: 0.0,
-            t_ref: t,
-        };
-        sim.excitation.psi = LinearInput {
-            value: psi,
-            rate: 0.0,
-            t_ref: t,
-        };
+        sim.excitation.x = LinearInput { value: x, rate: 0.0, t_ref: t };
+        sim.excitation.psi = LinearInput { value: psi, rate: 0.0, t_ref: t };
         sim.set_harmonic(x0, f);
     }
 }

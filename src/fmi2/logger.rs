@@ -162,9 +162,7 @@ mod tests {
     #[test]
     fn unknown_category_changes_nothing() {
         let mut l = Logger::new(None, std::ptr::null_mut(), "i", false);
-        let e = l
-            .set_debug_logging(true, &["logEvents", "nonsense"])
-            .unwrap_err();
+        let e = l.set_debug_logging(true, &["logEvents", "nonsense"]).unwrap_err();
         assert!(e.contains("nonsense") && e.contains("logEvents"));
         assert!(!l.is_enabled(Category::Events));
         l.set_debug_logging(true, &["logEvents"]).unwrap();

@@ -184,20 +184,10 @@ mod tests {
 
     #[test]
     fn error_state_allows_only_inspection_and_recovery() {
-        for call in [
-            Call::GetReal,
-            Call::Reset,
-            Call::FreeInstance,
-            Call::SetDebugLogging,
-        ] {
+        for call in [Call::GetReal, Call::Reset, Call::FreeInstance, Call::SetDebugLogging] {
             assert!(call.check(ModelState::Error).is_ok(), "{call:?}");
         }
-        for call in [
-            Call::DoStep,
-            Call::SetReal,
-            Call::Terminate,
-            Call::SetupExperiment,
-        ] {
+        for call in [Call::DoStep, Call::SetReal, Call::Terminate, Call::SetupExperiment] {
             assert!(call.check(ModelState::Error).is_err(), "{call:?}");
         }
     }

@@ -80,16 +80,8 @@ mod tests {
         let e = Excitation {
             x0: 0.02,
             f: 5.0,
-            x: LinearInput {
-                value: 0.01,
-                rate: 0.3,
-                t_ref: 0.1,
-            },
-            psi: LinearInput {
-                value: 0.5,
-                rate: 2.0,
-                t_ref: 0.1,
-            },
+            x: LinearInput { value: 0.01, rate: 0.3, t_ref: 0.1 },
+            psi: LinearInput { value: 0.5, rate: 2.0, t_ref: 0.1 },
         };
         let (t, h) = (0.137, 1e-6);
         let (p, m, c) = (e.anchors(t + h), e.anchors(t - h), e.anchors(t));
@@ -100,11 +92,7 @@ mod tests {
 
     #[test]
     fn symmetric_excitation_moves_both_anchors_alike() {
-        let e = Excitation {
-            x0: 0.02,
-            f: 5.0,
-            ..Default::default()
-        };
+        let e = Excitation { x0: 0.02, f: 5.0, ..Default::default() };
         let a = e.anchors(0.05);
         assert_eq!((a.x_b, a.v_b), (a.x_c, a.v_c));
         assert!((a.x_b - 0.02).abs() < 1e-15, "quarter period: x = x0");

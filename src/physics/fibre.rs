@@ -13,6 +13,8 @@ pub struct FibreLaw {
     pub b: f64,
     /// Unstretched length [m].
     pub rest: f64,
+    /// Clamp the force at zero where the damping term would make it negative.
+    pub clamp: bool,
 }
 
 impl FibreLaw {
@@ -20,12 +22,17 @@ impl FibreLaw {
     ///
     /// The fibre carries force only while stretched (`H(0) = 0`). As in the
     /// paper, the damping term may make the force of a stretched fibre that
-    /// shortens quickly negative.
+    /// shortens quickly negative, unless `clamp` is set.
     #[inline]
     pub fn tension(&self, length: f64, rate: f64) -> f64 {
         let elongation = length - self.rest;
         if elongation > 0.0 {
-            self.k * elongation + self.b * rate
+            let force = self.k * elongation + self.b * rate;
+            if self.clamp {
+                force.max(0.0)
+            } else {
+                force
+            }
         } else {
             0.0
         }
@@ -54,7 +61,9 @@ impl Element {
     #[inline]
     pub fn between(p: Vec2, vp: Vec2, q: Vec2, vq: Vec2) -> Self {
         let r = [q[0] - p[0], q[1] - p[1]];
-        let length = r[0].hypot(r[1]);
+        // sqrt rather than hypot: lengths here are far from overflow, and
+        // hypot costs several times more in the hot loop.
+        let length = (r[0] * r[0] + r[1] * r[1]).sqrt();
         let unit = [r[0] / length, r[1] / length];
         let rate = unit[0] * (vq[0] - vp[0]) + unit[1] * (vq[1] - vp[1]);
         Self { length, unit, rate }
@@ -67,16 +76,15 @@ mod tests {
 
     #[test]
     fn slack_fibre_carries_no_force() {
-        let law = FibreLaw {
-            k: 100.0,
-            b: 1.0,
-            rest: 1.0,
-        };
+        let law = FibreLaw { k: 100.0, b: 1.0, rest: 1.0, clamp: false };
         assert_eq!(law.tension(0.99, 5.0), 0.0);
         assert_eq!(law.tension(1.0, 5.0), 0.0);
         assert!((law.tension(1.01, 0.0) - 1.0).abs() < 1e-12);
         // Eq. 2 as written: damping can push a stretched fibre's force below zero.
         assert!(law.tension(1.01, -2.0) < 0.0);
+        let clamped = FibreLaw { clamp: true, ..law };
+        assert_eq!(clamped.tension(1.01, -2.0), 0.0);
+        assert_eq!(clamped.tension(1.01, 1.0), law.tension(1.01, 1.0));
     }
 
     #[test]

@@ -2,6 +2,6 @@
 
 pub mod excitation;
 pub mod fibre;
-pub mod massless;
+pub mod model;
 pub mod parameters;
 pub mod pendulum;

@@ -22,8 +22,17 @@ pub struct Parameters {
     pub k_v: f64,
     /// Fibre damping coefficient `b_v` [N s/m].
     pub b_v: f64,
-    /// Static fibre tension at the upright equilibrium [N].
+    /// Physical preload: static fibre tension at the upright equilibrium [N].
     pub f_pre: f64,
+    /// Preload in the paper's convention: every segment spring shortened by
+    /// `f_pre_paper/k_v` [N].
+    pub f_pre_paper: f64,
+    /// Point masses per fibre (0: massless fibres).
+    pub n_masses: usize,
+    /// Mass of one fibre [kg].
+    pub m_v: f64,
+    /// Clamp negative (pushing) fibre forces of eq. 2 at zero.
+    pub clamp_force: bool,
     /// Excitation amplitude `x0` [m], eq. 4.
     pub x0: f64,
     /// Excitation frequency `f` [Hz], eq. 4.
@@ -54,6 +63,10 @@ impl Parameters {
             k_v: v.real(vr::K_V),
             b_v: v.real(vr::B_V),
             f_pre: v.real(vr::F_PRE),
+            f_pre_paper: v.real(vr::F_PRE_PAPER),
+            n_masses: v.integer(vr::N_MASSES) as usize,
+            m_v: v.real(vr::M_V),
+            clamp_force: v.boolean(vr::CLAMP_FORCE),
             x0: v.real(vr::X0),
             f: v.real(vr::F),
             phi_start: v.real(vr::PHI_START),
@@ -82,11 +95,23 @@ impl Parameters {
             ));
         }
         let max_pre = self.k_v * self.l_eq();
-        if self.f_pre >= max_pre {
+        if self.f_static() >= max_pre {
             return Err(format!(
-                "F_pre = {} N would shorten the fibres to zero or negative length \
-                 (l_v0 = l_eq - F_pre/k_v); use F_pre < k_v*l_eq = {max_pre} N",
-                self.f_pre
+                "the preload (F_pre = {} N, F_pre_paper = {} N with {} segments: a static \
+                 tension of {} N) would shorten the fibres to zero or negative length; the \
+                 static tension F_pre + (n_masses + 1)*F_pre_paper must stay below \
+                 k_v*l_eq = {max_pre} N",
+                self.f_pre,
+                self.f_pre_paper,
+                self.segments(),
+                self.f_static()
+            ));
+        }
+        if self.n_masses > 0 && self.m_v <= 0.0 {
+            return Err(format!(
+                "m_v = {} kg: point-mass fibres need a positive mass (or set n_masses = 0 \
+                 for massless fibres)",
+                self.m_v
             ));
         }
         Ok(())
@@ -97,10 +122,23 @@ impl Parameters {
         self.a.hypot(self.d)
     }
 
-    /// Unstretched fibre length, `l_v0 = l_eq − F_pre/k_v`: the length whose
-    /// eq. 2 tension at the upright equilibrium is `F_pre`.
+    /// Spring-damper segments per fibre, `n_masses + 1`.
+    pub fn segments(&self) -> usize {
+        self.n_masses + 1
+    }
+
+    /// Static tension of each fibre at the upright equilibrium [N] (fibre
+    /// weight neglected): `F_pre`, plus `F_pre_paper` for each segment spring
+    /// shortened by `F_pre_paper/k_v` (each segment has stiffness
+    /// `(n+1) k_v`, so its tension is `(n+1) F_pre_paper`).
+    pub fn f_static(&self) -> f64 {
+        self.f_pre + self.segments() as f64 * self.f_pre_paper
+    }
+
+    /// Unstretched fibre length, `l_v0 = l_eq − F_static/k_v`: the length whose
+    /// eq. 2 tension at the upright equilibrium is the static tension.
     pub fn l_v0(&self) -> f64 {
-        self.l_eq() - self.f_pre / self.k_v
+        self.l_eq() - self.f_static() / self.k_v
     }
 
     /// Torsional stiffness of the upright equilibrium [N m/rad], `K = −dM/dφ` at φ = 0.
@@ -110,8 +148,8 @@ impl Parameters {
     /// so a taut fibre of tension `T` contributes
     /// `k_v (a d/l_eq)² − T a² d²/l_eq³` (elastic stiffness less the
     /// destabilising geometric stiffness of its tension), and gravity `−m g l/2`.
-    /// - `F_pre > 0`: both fibres are taut, `K = 2 (a d/l_eq)² (k_v − F_pre/l_eq) − m g l/2`.
-    /// - `F_pre = 0`: only the stretched fibre acts on either side of φ = 0; the
+    /// - `T = F_static > 0`: both fibres are taut, `K = 2 (a d/l_eq)² (k_v − T/l_eq) − m g l/2`.
+    /// - `T = 0`: only the stretched fibre acts on either side of φ = 0; the
     ///   system is piecewise linear with equal slopes, so linear with
     ///   `K = k_v (a d/l_eq)² − m g l/2`.
     pub fn equilibrium_stiffness(&self) -> f64 {
@@ -152,30 +190,18 @@ mod tests {
     #[test]
     fn preload_stiffens_then_destabilises() {
         // A small preload makes both fibres act: about sqrt(2) times the frequency.
-        let p = Parameters {
-            f_pre: 1e-6,
-            ..Parameters::default()
-        };
+        let p = Parameters { f_pre: 1e-6, ..Parameters::default() };
         assert!((p.f_natural() / Parameters::default().f_natural() - 2f64.sqrt()).abs() < 0.01);
         // The geometric stiffness of the tension cancels the elastic one near k_v*l_eq.
-        let p = Parameters {
-            f_pre: 0.995 * 8264.0 * 1.2f64.hypot(0.75),
-            ..Parameters::default()
-        };
+        let p = Parameters { f_pre: 0.995 * 8264.0 * 1.2f64.hypot(0.75), ..Parameters::default() };
         assert_eq!(p.f_natural(), 0.0);
     }
 
     #[test]
     fn rejects_inconsistent_geometry_and_preload() {
-        let p = Parameters {
-            d: 1.5,
-            ..Parameters::default()
-        };
+        let p = Parameters { d: 1.5, ..Parameters::default() };
         assert!(p.check().unwrap_err().contains("d = 1.5"));
-        let p = Parameters {
-            f_pre: 1e5,
-            ..Parameters::default()
-        };
+        let p = Parameters { f_pre: 1e5, ..Parameters::default() };
         assert!(p.check().unwrap_err().contains("F_pre"));
         assert!(Parameters::default().check().is_ok());
     }

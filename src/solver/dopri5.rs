@@ -121,10 +121,7 @@ impl Dopri5 {
         loop {
             attempts += 1;
             if attempts > max_steps {
-                return Err(SolverError::TooManySteps {
-                    t: *t,
-                    steps: max_steps,
-                });
+                return Err(SolverError::TooManySteps { t: *t, steps: max_steps });
             }
             let remaining = t_end - *t;
             // Stretch the last step slightly rather than leave a sliver.
@@ -144,11 +141,7 @@ impl Dopri5 {
                 }
                 // A step shortened to hit t_end says little about the step
                 // the solution allows: keep the earlier proposal if larger.
-                self.h = if last && h < self.h && h_new >= h {
-                    self.h.max(h_new)
-                } else {
-                    h_new
-                };
+                self.h = if last && h < self.h && h_new >= h { self.h.max(h_new) } else { h_new };
                 self.err_old = err.max(1e-4);
                 last_rejected = false;
                 if last {
@@ -192,10 +185,7 @@ impl Dopri5 {
         combine(s, &[(A61, k1), (A62, k2), (A63, k3), (A64, k4), (A65, k5)]);
         sys.rhs(t + h, s, k6);
         let y_new = &mut self.y_new;
-        combine(
-            y_new,
-            &[(A71, k1), (A73, k3), (A74, k4), (A75, k5), (A76, k6)],
-        );
+        combine(y_new, &[(A71, k1), (A73, k3), (A74, k4), (A75, k5), (A76, k6)]);
         sys.rhs(t + h, y_new, k7);
         self.stats.rhs_evals += 6;
         let mut sum = 0.0;
@@ -219,20 +209,12 @@ impl Dopri5 {
     fn initial_step<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64], span: f64) -> f64 {
         let tol = self.tol;
         let norm = |v: &[f64], y: &[f64]| {
-            let s: f64 = v
-                .iter()
-                .zip(y)
-                .map(|(v, y)| (v / (tol.atol + tol.rtol * y.abs())).powi(2))
-                .sum();
+            let s: f64 =
+                v.iter().zip(y).map(|(v, y)| (v / (tol.atol + tol.rtol * y.abs())).powi(2)).sum();
             (s / v.len() as f64).sqrt()
         };
         let (d0, d1) = (norm(y, y), norm(&self.k[0], y));
-        let h0 = if d0 < 1e-5 || d1 < 1e-5 {
-            1e-6
-        } else {
-            0.01 * d0 / d1
-        }
-        .min(span);
+        let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 }.min(span);
         for (i, s) in self.stage.iter_mut().enumerate() {
             *s = y[i] + h0 * self.k[0][i];
         }
@@ -242,11 +224,8 @@ impl Dopri5 {
             *d = self.k[1][i] - self.k[0][i];
         }
         let d2 = norm(&self.y_new, y) / h0;
-        let h1 = if d1.max(d2) <= 1e-15 {
-            (h0 * 1e-3).max(1e-6)
-        } else {
-            (0.01 / d1.max(d2)).powf(0.2)
-        };
+        let h1 =
+            if d1.max(d2) <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { (0.01 / d1.max(d2)).powf(0.2) };
         (100.0 * h0).min(h1).min(span)
     }
 }
@@ -290,8 +269,7 @@ mod tests {
         for tol in [1e-4, 1e-7, 1e-10] {
             let mut s = Dopri5::new(2, Tolerance::uniform(tol));
             let (mut t, mut y) = (0.0, vec![1.0, 0.0]);
-            s.integrate(&Oscillator, &mut t, &mut y, 10.0, 1_000_000)
-                .unwrap();
+            s.integrate(&Oscillator, &mut t, &mut y, 10.0, 1_000_000).unwrap();
             assert_eq!(t, 10.0, "stops exactly at t_end");
             let err = (y[0] - 10f64.cos()).abs().max((y[1] + 10f64.sin()).abs());
             // Local error per step <= tol; over ~10 rad the global error stays
@@ -307,14 +285,8 @@ mod tests {
             let mut s = Dopri5::new(2, Tolerance::uniform(tol));
             let (mut t, mut y) = (0.0, vec![1.0, 0.0]);
             for i in 1..=stops {
-                s.integrate(
-                    &Oscillator,
-                    &mut t,
-                    &mut y,
-                    5.0 * i as f64 / stops as f64,
-                    1 << 20,
-                )
-                .unwrap();
+                s.integrate(&Oscillator, &mut t, &mut y, 5.0 * i as f64 / stops as f64, 1 << 20)
+                    .unwrap();
             }
             y[0]
         };
@@ -337,10 +309,6 @@ mod tests {
         // The solver gives up at the singularity (t = 1 up to the step it could
         // still resolve) and leaves the last accepted, finite state.
         assert!(matches!(r, Err(SolverError::StepTooSmall { .. })), "{r:?}");
-        assert!(
-            (t - 1.0).abs() < 1e-3 && y[0].is_finite() && y[0] > 1e6,
-            "t = {t}, y = {}",
-            y[0]
-        );
+        assert!((t - 1.0).abs() < 1e-3 && y[0].is_finite() && y[0] > 1e6, "t = {t}, y = {}", y[0]);
     }
 }

@@ -29,10 +29,7 @@ pub struct Tolerance {
 impl Tolerance {
     /// `rtol = atol = tol`, the FMI convention of this FMU.
     pub fn uniform(tol: f64) -> Self {
-        Self {
-            rtol: tol,
-            atol: tol,
-        }
+        Self { rtol: tol, atol: tol }
     }
 }
 

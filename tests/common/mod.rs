@@ -5,7 +5,7 @@
 
 use fibre_pendulum::fmi2::exports::*;
 use fibre_pendulum::fmi2::types::*;
-use fibre_pendulum::model_description::{GUID, VARIABLES};
+use fibre_pendulum::model_description::{Kind, GUID, VARIABLES};
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::sync::Mutex;
 
@@ -63,11 +63,7 @@ pub fn callbacks(log: &Log) -> CallbackFunctions {
 
 /// Value reference of the Real variable `name`.
 pub fn vr(name: &str) -> u32 {
-    VARIABLES
-        .iter()
-        .find(|v| v.name == name)
-        .unwrap_or_else(|| panic!("no {name}"))
-        .vr
+    VARIABLES.iter().find(|v| v.name == name).unwrap_or_else(|| panic!("no {name}")).vr
 }
 
 /// One instance with its log.
@@ -88,15 +84,7 @@ impl Slave {
         let (name, guid) = (CString::new("test").unwrap(), CString::new(guid).unwrap());
         // SAFETY: valid C strings and callbacks that outlive the instance (the Box).
         let c = unsafe {
-            fmi2Instantiate(
-                name.as_ptr(),
-                fmu_type,
-                guid.as_ptr(),
-                std::ptr::null(),
-                &cb,
-                0,
-                0,
-            )
+            fmi2Instantiate(name.as_ptr(), fmu_type, guid.as_ptr(), std::ptr::null(), &cb, 0, 0)
         };
         if c.is_null() {
             Err(log)
@@ -120,14 +108,23 @@ impl Slave {
         unsafe { fmi2SetReal(self.c, &vr(name), 1, &value) }
     }
 
+    /// Sets a parameter or input of any type from an `f64`.
+    pub fn set_any(&self, name: &str, value: f64) -> Fmi2Status {
+        let v = VARIABLES.iter().find(|v| v.name == name).unwrap_or_else(|| panic!("no {name}"));
+        // SAFETY: live instance, one-element arrays.
+        unsafe {
+            match v.kind {
+                Kind::Real => fmi2SetReal(self.c, &v.vr, 1, &value),
+                Kind::Integer => fmi2SetInteger(self.c, &v.vr, 1, &(value as Fmi2Integer)),
+                Kind::Boolean => fmi2SetBoolean(self.c, &v.vr, 1, &(value as Fmi2Boolean)),
+            }
+        }
+    }
+
     pub fn get(&self, name: &str) -> f64 {
         let mut value = f64::NAN;
         // SAFETY: live instance, one-element arrays.
-        assert_eq!(
-            unsafe { fmi2GetReal(self.c, &vr(name), 1, &mut value) },
-            OK,
-            "get {name}"
-        );
+        assert_eq!(unsafe { fmi2GetReal(self.c, &vr(name), 1, &mut value) }, OK, "get {name}");
         value
     }
 
@@ -145,13 +142,7 @@ impl Slave {
 
     /// The last message logged, "" when none.
     pub fn last_message(&self) -> String {
-        self.log
-            .0
-            .lock()
-            .unwrap()
-            .last()
-            .map(|m| m.2.clone())
-            .unwrap_or_default()
+        self.log.0.lock().unwrap().last().map(|m| m.2.clone()).unwrap_or_default()
     }
 }
 

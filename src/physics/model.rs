@@ -1,0 +1,360 @@
+//! Equations of motion of the pendulum and its two fibres.
+//!
+//! Each fibre is a chain of `n = n_masses` point masses of `m_v/n` between
+//! the attachment D on the pendulum and its anchor (B for fibre 1, C for
+//! fibre 2), joined by `n + 1` tension-only spring-dampers with the law of
+//! eq. 2, stiffness `(n+1) k_v`, damping `(n+1) b_v` and rest length
+//! `l_v0/(n+1)`: in series they have the stiffness, damping and free length
+//! of the whole fibre. Gravity acts on the masses. With `n = 0` each fibre is
+//! a single element D–anchor, which is exactly the massless model of eqs. 1–4
+//! (length eq. 3, force eq. 2).
+//!
+//! Equations, with node 0 = D, nodes 1..n the masses and node n+1 the anchor,
+//! `T_j` the tension (eq. 2) of segment j between nodes j and j+1 and `u_j`
+//! its unit vector from node j towards node j+1:
+//!
+//! ```text
+//! m_p r̈_j = T_j u_j − T_{j−1} u_{j−1} − m_p g ŷ                 (masses, j = 1..n)
+//! I_A φ̈  = −M_z(D, T_0^(1) u_0^(1)) − M_z(D, T_0^(2) u_0^(2)) + m g (l/2) sin φ
+//! ```
+//!
+//! (signed moments of [`super::pendulum`]). The fibre forces on the pendulum
+//! `F_v1`, `F_v2` are the tensions of the first segments.
+//!
+//! State layout, chosen so the Jacobian is banded: the nodes in chain order
+//! from B to C, i.e. fibre 1 masses n..1, the pendulum `[φ, ω]`, fibre 2
+//! masses 1..n, each mass as `[x, y, ẋ, ẏ]`.
+
+use super::excitation::Excitation;
+use super::fibre::{Element, FibreLaw, Vec2};
+use super::parameters::Parameters;
+use super::pendulum::{attachment, gravity_moment, moment};
+
+/// Position and velocity of a node.
+type Node = (Vec2, Vec2);
+
+/// Where each state lives in the state vector.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Layout {
+    n: usize,
+}
+
+impl Layout {
+    /// Number of states: `8 n + 2`.
+    #[allow(clippy::len_without_is_empty)]
+    pub fn len(&self) -> usize {
+        8 * self.n + 2
+    }
+
+    /// Offset of `[φ, ω]`.
+    pub fn pendulum(&self) -> usize {
+        4 * self.n
+    }
+
+    /// Offset of `[x, y, ẋ, ẏ]` of mass `j` (1..=n) of fibre `fibre` (0 or 1).
+    #[inline]
+    pub fn mass(&self, fibre: usize, j: usize) -> usize {
+        if fibre == 0 {
+            4 * (self.n - j)
+        } else {
+            4 * self.n + 2 + 4 * (j - 1)
+        }
+    }
+}
+
+/// Fibre forces and geometry at one instant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FibreState {
+    /// Forces of the fibres on the pendulum at D [N].
+    pub force: [f64; 2],
+    /// Fibre lengths along the chains [m].
+    pub length: [f64; 2],
+    /// Anchor displacements `x_B`, `x_C` [m].
+    pub anchor_x: [f64; 2],
+}
+
+/// The model for one parameter set.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Model {
+    p: Parameters,
+    layout: Layout,
+    segment: FibreLaw,
+    /// `1/m_p` of a point mass (unused without masses).
+    inv_mass: f64,
+}
+
+impl Model {
+    pub fn new(p: &Parameters) -> Self {
+        let n = p.n_masses;
+        let s = p.segments() as f64;
+        Self {
+            p: *p,
+            layout: Layout { n },
+            segment: FibreLaw {
+                k: s * p.k_v,
+                b: s * p.b_v,
+                rest: p.l_v0() / s,
+                clamp: p.clamp_force,
+            },
+            inv_mass: if n > 0 { n as f64 / p.m_v } else { 0.0 },
+        }
+    }
+
+    pub fn layout(&self) -> Layout {
+        self.layout
+    }
+
+    /// Initial state: the pendulum at `phi_start`, `omega_start`; the masses
+    /// at rest, evenly spaced on the straight lines from D to the anchors.
+    pub fn initial_state(&self, exc: &Excitation, t: f64) -> Vec<f64> {
+        let mut y = vec![0.0; self.layout.len()];
+        let pend = self.layout.pendulum();
+        y[pend] = self.p.phi_start;
+        y[pend + 1] = self.p.omega_start;
+        let (d, _) = attachment(self.p.d, self.p.phi_start, self.p.omega_start);
+        let anchors = self.anchors(exc, t);
+        let n = self.layout.n;
+        for (f, (anchor, _)) in anchors.iter().enumerate() {
+            for j in 1..=n {
+                let s = j as f64 / (n + 1) as f64;
+                let o = self.layout.mass(f, j);
+                y[o] = d[0] + s * (anchor[0] - d[0]);
+                y[o + 1] = d[1] + s * (anchor[1] - d[1]);
+            }
+        }
+        y
+    }
+
+    /// Anchor nodes B and C (eq. 4 with the input `x`).
+    #[inline]
+    fn anchors(&self, exc: &Excitation, t: f64) -> [Node; 2] {
+        let an = exc.anchors(t);
+        [([self.p.a + an.x_b, 0.0], [an.v_b, 0.0]), ([-self.p.a + an.x_c, 0.0], [an.v_c, 0.0])]
+    }
+
+    /// Node `j` (0 = D, n+1 = anchor) of fibre `f`.
+    #[inline]
+    fn node(&self, f: usize, j: usize, y: &[f64], d: Node, anchor: Node) -> Node {
+        if j == 0 {
+            d
+        } else if j > self.layout.n {
+            anchor
+        } else {
+            let o = self.layout.mass(f, j);
+            ([y[o], y[o + 1]], [y[o + 2], y[o + 3]])
+        }
+    }
+
+    /// Calls `visit(j, element, tension)` for the segments j = 0..=n of
+    /// fibre `f`, from D to the anchor.
+    #[inline]
+    fn walk(
+        &self,
+        f: usize,
+        y: &[f64],
+        d: Node,
+        anchor: Node,
+        mut visit: impl FnMut(usize, &Element, f64),
+    ) {
+        let mut from = d;
+        for j in 0..=self.layout.n {
+            let to = self.node(f, j + 1, y, d, anchor);
+            let e = Element::between(from.0, from.1, to.0, to.1);
+            visit(j, &e, self.segment.tension(e.length, e.rate));
+            from = to;
+        }
+    }
+
+    /// Right-hand side `dy/dt`.
+    pub fn derivatives(&self, exc: &Excitation, t: f64, y: &[f64], dy: &mut [f64]) {
+        let (n, lay, inv_m) = (self.layout.n, self.layout, self.inv_mass);
+        let pend = lay.pendulum();
+        let (phi, omega) = (y[pend], y[pend + 1]);
+        let d = attachment(self.p.d, phi, omega);
+        let anchors = self.anchors(exc, t);
+        for f in 0..2 {
+            for j in 1..=n {
+                let o = lay.mass(f, j);
+                dy[o] = y[o + 2];
+                dy[o + 1] = y[o + 3];
+                dy[o + 2] = 0.0;
+                dy[o + 3] = -self.p.g;
+            }
+        }
+        let mut torque = gravity_moment(self.p.m, self.p.g, self.p.l, phi);
+        for (f, &anchor) in anchors.iter().enumerate() {
+            self.walk(f, y, d, anchor, |j, e, tension| {
+                // The segment pulls node j towards node j+1 and vice versa.
+                let force = [tension * e.unit[0], tension * e.unit[1]];
+                if j == 0 {
+                    torque += moment(d.0, force);
+                } else {
+                    let o = lay.mass(f, j);
+                    dy[o + 2] += force[0] * inv_m;
+                    dy[o + 3] += force[1] * inv_m;
+                }
+                if j < n {
+                    let o = lay.mass(f, j + 1);
+                    dy[o + 2] -= force[0] * inv_m;
+                    dy[o + 3] -= force[1] * inv_m;
+                }
+            });
+        }
+        dy[pend] = omega;
+        dy[pend + 1] = torque / self.p.i_a;
+    }
+
+    /// Forces on the pendulum, fibre lengths and anchor positions.
+    pub fn fibres(&self, exc: &Excitation, t: f64, y: &[f64]) -> FibreState {
+        let pend = self.layout.pendulum();
+        let d = attachment(self.p.d, y[pend], y[pend + 1]);
+        let anchors = self.anchors(exc, t);
+        let an = exc.anchors(t);
+        let mut state =
+            FibreState { force: [0.0; 2], length: [0.0; 2], anchor_x: [an.x_b, an.x_c] };
+        for (f, &anchor) in anchors.iter().enumerate() {
+            self.walk(f, y, d, anchor, |j, e, tension| {
+                if j == 0 {
+                    state.force[f] = tension;
+                }
+                state.length[f] += e.length;
+            });
+        }
+        state
+    }
+
+    /// The point of fibre `f` at the fraction `i/11` of its `n + 1`
+    /// segments from D: node `i(n+1)/11` when that is whole (with `n = 10`
+    /// the masses), else linearly interpolated between its neighbours.
+    pub fn fibre_point(&self, exc: &Excitation, t: f64, y: &[f64], f: usize, i: usize) -> Vec2 {
+        let pend = self.layout.pendulum();
+        let d = attachment(self.p.d, y[pend], y[pend + 1]);
+        let anchor = self.anchors(exc, t)[f];
+        let scaled = i * (self.layout.n + 1);
+        let (j, rem) = (scaled / 11, scaled % 11);
+        let a = self.node(f, j, y, d, anchor).0;
+        if rem == 0 {
+            return a;
+        }
+        let b = self.node(f, j + 1, y, d, anchor).0;
+        let s = rem as f64 / 11.0;
+        [a[0] + s * (b[0] - a[0]), a[1] + s * (b[1] - a[1])]
+    }
+
+    /// Mechanical energy [J]: kinetic, gravitational (A at zero height) and elastic.
+    pub fn energy(&self, exc: &Excitation, t: f64, y: &[f64]) -> f64 {
+        let pend = self.layout.pendulum();
+        let (phi, omega) = (y[pend], y[pend + 1]);
+        let mut e =
+            0.5 * self.p.i_a * omega * omega + self.p.m * self.p.g * 0.5 * self.p.l * phi.cos();
+        if self.layout.n > 0 {
+            let m_p = 1.0 / self.inv_mass;
+            for f in 0..2 {
+                for j in 1..=self.layout.n {
+                    let o = self.layout.mass(f, j);
+                    e += 0.5 * m_p * (y[o + 2] * y[o + 2] + y[o + 3] * y[o + 3])
+                        + m_p * self.p.g * y[o + 1];
+                }
+            }
+        }
+        let d = attachment(self.p.d, phi, omega);
+        for (f, &anchor) in self.anchors(exc, t).iter().enumerate() {
+            self.walk(f, y, d, anchor, |_, el, _| e += self.segment.energy(el.length));
+        }
+        e
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn model(n: usize) -> (Model, Excitation, Parameters) {
+        let p = Parameters { n_masses: n, ..Parameters::default() };
+        (Model::new(&p), Excitation { x0: 0.0, f: p.f, ..Default::default() }, p)
+    }
+
+    #[test]
+    fn massless_upright_rest_is_an_equilibrium() {
+        let (m, e, _) = model(0);
+        let mut dy = [1.0; 2];
+        m.derivatives(&e, 0.0, &[0.0, 0.0], &mut dy);
+        assert_eq!(dy, [0.0, 0.0]);
+    }
+
+    #[test]
+    fn massless_lengths_and_forces_follow_eqs_2_and_3() {
+        let (m, e, p) = model(0);
+        let phi: f64 = 0.2;
+        let s = m.fibres(&e, 0.0, &[phi, 0.0]);
+        let l1 = ((p.d * phi.cos()).powi(2) + (p.a - p.d * phi.sin()).powi(2)).sqrt();
+        let l2 = ((p.d * phi.cos()).powi(2) + (p.a + p.d * phi.sin()).powi(2)).sqrt();
+        assert!((s.length[0] - l1).abs() < 1e-14 && (s.length[1] - l2).abs() < 1e-14);
+        assert_eq!(s.force[0], 0.0, "fibre 1 is shortened, hence slack");
+        assert!((s.force[1] - p.k_v * (l2 - p.l_v0())).abs() < 1e-9);
+    }
+
+    #[test]
+    fn massless_small_angle_stiffness_matches_linearization() {
+        // dφ̈/dφ at φ = 0 equals −K/I_A of Parameters::equilibrium_stiffness.
+        let (m, e, p) = model(0);
+        let h = 1e-7;
+        let mut dy = [0.0; 2];
+        m.derivatives(&e, 0.0, &[h, 0.0], &mut dy);
+        let k = -dy[1] * p.i_a / h;
+        assert!((k / p.equilibrium_stiffness() - 1.0).abs() < 1e-5, "K = {k}");
+    }
+
+    #[test]
+    fn chain_starts_straight_with_the_whole_fibre_length() {
+        for n in [1, 10, 37] {
+            let (m, e, p) = model(n);
+            let y = m.initial_state(&e, 0.0);
+            let s = m.fibres(&e, 0.0, &y);
+            assert!(
+                (s.length[0] - p.l_eq()).abs() < 1e-12 && (s.length[1] - p.l_eq()).abs() < 1e-12
+            );
+            // Fraction 1/11 of the segments lies 1/11 of the way from D to B.
+            let q = m.fibre_point(&e, 0.0, &y, 0, 1);
+            assert!((q[0] - p.a / 11.0).abs() < 1e-12 && (q[1] - p.d * 10.0 / 11.0).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn preloaded_chain_transmits_the_static_tension() {
+        // With the masses on the straight line at rest, every segment carries
+        // the static tension and the force on the pendulum equals it.
+        let p = Parameters { n_masses: 10, f_pre: 500.0, ..Parameters::default() };
+        let m = Model::new(&p);
+        let e = Excitation::default();
+        let y = m.initial_state(&e, 0.0);
+        let s = m.fibres(&e, 0.0, &y);
+        assert!((s.force[0] - 500.0).abs() < 1e-9 && (s.force[1] - 500.0).abs() < 1e-9);
+        // ... and the masses feel only gravity: tensions cancel on a straight chain.
+        let mut dy = vec![0.0; y.len()];
+        m.derivatives(&e, 0.0, &y, &mut dy);
+        let o = m.layout().mass(1, 4);
+        assert!(dy[o + 2].abs() < 1e-6 && (dy[o + 3] + p.g).abs() < 1e-6, "{:?}", &dy[o..o + 4]);
+    }
+
+    #[test]
+    fn jacobian_is_banded_in_chain_order() {
+        // Perturbing one state changes derivatives only within 7 places.
+        let (m, e, _) = model(5);
+        let mut y = m.initial_state(&e, 0.0);
+        y[m.layout().pendulum()] = 0.05;
+        let mut base = vec![0.0; y.len()];
+        m.derivatives(&e, 0.0, &y, &mut base);
+        for k in 0..y.len() {
+            let mut yk = y.clone();
+            yk[k] += 1e-6;
+            let mut dy = vec![0.0; y.len()];
+            m.derivatives(&e, 0.0, &yk, &mut dy);
+            for i in 0..y.len() {
+                if dy[i] != base[i] {
+                    assert!(i.abs_diff(k) <= 7, "df_{i}/dy_{k} outside the band");
+                }
+            }
+        }
+    }
+}
