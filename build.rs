@@ -36,13 +36,13 @@ struct Description {
 }
 
 fn attr(e: &BytesStart, key: &str) -> Option<String> {
-    e.try_get_attribute(key)
-        .unwrap_or_else(|err| panic!("{XML}: bad attribute {key}: {err}"))
-        .map(|a| {
+    e.try_get_attribute(key).unwrap_or_else(|err| panic!("{XML}: bad attribute {key}: {err}")).map(
+        |a| {
             a.unescape_value()
                 .unwrap_or_else(|err| panic!("{XML}: bad value of {key}: {err}"))
                 .into_owned()
-        })
+        },
+    )
 }
 
 fn parse(text: &str) -> Description {
@@ -60,9 +60,7 @@ fn parse(text: &str) -> Description {
                     desc.model_identifier = attr(&e, "modelIdentifier").expect("modelIdentifier")
                 }
                 b"DefaultExperiment" => desc.tolerance = attr(&e, "tolerance"),
-                b"Category" => desc
-                    .categories
-                    .push(attr(&e, "name").expect("Category name")),
+                b"Category" => desc.categories.push(attr(&e, "name").expect("Category name")),
                 b"ScalarVariable" => {
                     current = Some(Variable {
                         name: attr(&e, "name").expect("variable name"),
@@ -76,9 +74,7 @@ fn parse(text: &str) -> Description {
                     })
                 }
                 kind @ (b"Real" | b"Integer" | b"Boolean") => {
-                    let v = current
-                        .as_mut()
-                        .expect("type element outside ScalarVariable");
+                    let v = current.as_mut().expect("type element outside ScalarVariable");
                     v.kind = String::from_utf8(kind.to_vec()).unwrap();
                     v.start = attr(&e, "start");
                     v.min = attr(&e, "min");
@@ -90,8 +86,7 @@ fn parse(text: &str) -> Description {
                 _ => {}
             },
             Event::End(e) if e.name().as_ref() == b"ScalarVariable" => {
-                desc.variables
-                    .push(current.take().expect("unbalanced ScalarVariable"));
+                desc.variables.push(current.take().expect("unbalanced ScalarVariable"));
             }
             Event::Eof => break,
             _ => {}
@@ -104,13 +99,7 @@ fn parse(text: &str) -> Description {
 fn const_name(name: &str) -> String {
     let mut s: String = name
         .chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() {
-                c.to_ascii_uppercase()
-            } else {
-                '_'
-            }
-        })
+        .map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_uppercase() } else { '_' })
         .collect();
     while s.ends_with('_') {
         s.pop();
@@ -124,9 +113,7 @@ fn number(value: &Option<String>, kind: &str) -> String {
         Some("true") => "Some(1.0)".into(),
         Some("false") => "Some(0.0)".into(),
         Some(v) => {
-            let x: f64 = v
-                .parse()
-                .unwrap_or_else(|_| panic!("{XML}: {kind} value {v:?}"));
+            let x: f64 = v.parse().unwrap_or_else(|_| panic!("{XML}: {kind} value {v:?}"));
             format!("Some({x:?})")
         }
     }
@@ -134,9 +121,7 @@ fn number(value: &Option<String>, kind: &str) -> String {
 
 fn pascal(s: &str) -> String {
     let mut c = s.chars();
-    c.next()
-        .map(|f| f.to_ascii_uppercase().to_string() + c.as_str())
-        .unwrap_or_default()
+    c.next().map(|f| f.to_ascii_uppercase().to_string() + c.as_str()).unwrap_or_default()
 }
 
 fn generate(desc: &Description) -> String {
@@ -145,30 +130,11 @@ fn generate(desc: &Description) -> String {
     writeln!(w, "/// `guid` of the model description.").unwrap();
     writeln!(w, "pub const GUID: &str = {:?};", desc.guid).unwrap();
     writeln!(w, "/// `modelIdentifier`: the binary's name.").unwrap();
-    writeln!(
-        w,
-        "pub const MODEL_IDENTIFIER: &str = {:?};",
-        desc.model_identifier
-    )
-    .unwrap();
+    writeln!(w, "pub const MODEL_IDENTIFIER: &str = {:?};", desc.model_identifier).unwrap();
     writeln!(w, "/// Declared `LogCategories`.").unwrap();
-    writeln!(
-        w,
-        "pub const LOG_CATEGORIES: &[&str] = &{:?};",
-        desc.categories
-    )
-    .unwrap();
-    let tol: f64 = desc
-        .tolerance
-        .as_deref()
-        .expect("DefaultExperiment tolerance")
-        .parse()
-        .unwrap();
-    writeln!(
-        w,
-        "/// `DefaultExperiment` tolerance, used when the master defines none."
-    )
-    .unwrap();
+    writeln!(w, "pub const LOG_CATEGORIES: &[&str] = &{:?};", desc.categories).unwrap();
+    let tol: f64 = desc.tolerance.as_deref().expect("DefaultExperiment tolerance").parse().unwrap();
+    writeln!(w, "/// `DefaultExperiment` tolerance, used when the master defines none.").unwrap();
     writeln!(w, "pub const DEFAULT_TOLERANCE: f64 = {tol:?};").unwrap();
     writeln!(w, "/// Value references, one constant per variable.").unwrap();
     writeln!(w, "pub mod vr {{").unwrap();
@@ -202,11 +168,7 @@ fn generate(desc: &Description) -> String {
 fn check(desc: &Description) {
     let mut seen = std::collections::HashSet::new();
     for v in &desc.variables {
-        assert!(
-            !v.kind.is_empty(),
-            "{XML}: variable {} has no type element",
-            v.name
-        );
+        assert!(!v.kind.is_empty(), "{XML}: variable {} has no type element", v.name);
         assert!(
             seen.insert((v.kind.clone(), v.vr)),
             "{XML}: value reference {} used twice for {} variables",

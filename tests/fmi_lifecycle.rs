@@ -14,15 +14,8 @@ fn wrong_guid_or_type_is_refused_with_a_message() {
         .err()
         .expect("wrong GUID refused");
     let messages = log.0.lock().unwrap();
-    assert!(
-        messages
-            .iter()
-            .any(|m| m.0 == ERROR && m.2.contains("fmuGUID")),
-        "{messages:?}"
-    );
-    let log = Slave::instantiate(GUID, FMI2_MODEL_EXCHANGE)
-        .err()
-        .expect("ME refused");
+    assert!(messages.iter().any(|m| m.0 == ERROR && m.2.contains("fmuGUID")), "{messages:?}");
+    let log = Slave::instantiate(GUID, FMI2_MODEL_EXCHANGE).err().expect("ME refused");
     assert!(log.0.lock().unwrap()[0].2.contains("Co-Simulation only"));
 }
 
@@ -35,19 +28,10 @@ fn null_arguments_never_crash() {
         let s = Slave::new();
         s.init(1e-4);
         // nvr = 0 with NULL arrays is a valid no-op; NULL with nvr > 0 is an error.
-        assert_eq!(
-            fmi2GetReal(s.c, std::ptr::null(), 0, std::ptr::null_mut()),
-            OK
-        );
-        assert_eq!(
-            fmi2GetReal(s.c, std::ptr::null(), 1, std::ptr::null_mut()),
-            ERROR
-        );
+        assert_eq!(fmi2GetReal(s.c, std::ptr::null(), 0, std::ptr::null_mut()), OK);
+        assert_eq!(fmi2GetReal(s.c, std::ptr::null(), 1, std::ptr::null_mut()), ERROR);
         assert!(s.last_message().contains("NULL"), "{}", s.last_message());
-        assert_eq!(
-            fmi2GetRealStatus(s.c, FMI2_LAST_SUCCESSFUL_TIME, std::ptr::null_mut()),
-            ERROR
-        );
+        assert_eq!(fmi2GetRealStatus(s.c, FMI2_LAST_SUCCESSFUL_TIME, std::ptr::null_mut()), ERROR);
         assert_eq!(s.step(0.0, 1e-3), OK, "still usable");
     }
 }
@@ -56,9 +40,7 @@ fn null_arguments_never_crash() {
 fn calls_in_the_wrong_state_are_rejected_and_change_nothing() {
     let s = Slave::new();
     assert_eq!(s.step(0.0, 1e-3), ERROR);
-    assert!(s
-        .last_message()
-        .contains("fmi2DoStep is not allowed in state instantiated"));
+    assert!(s.last_message().contains("fmi2DoStep is not allowed in state instantiated"));
     // SAFETY: live instance.
     unsafe { assert_eq!(fmi2ExitInitializationMode(s.c), ERROR) };
     s.init(1e-4);
@@ -68,10 +50,7 @@ fn calls_in_the_wrong_state_are_rejected_and_change_nothing() {
     // SAFETY: live instance.
     unsafe { assert_eq!(fmi2Terminate(s.c), OK) };
     assert_eq!(s.step(0.01, 1e-3), ERROR);
-    assert!(
-        s.get("phi").is_finite(),
-        "values stay readable after termination"
-    );
+    assert!(s.get("phi").is_finite(), "values stay readable after termination");
 }
 
 #[test]
@@ -94,20 +73,13 @@ fn invalid_values_are_rejected_and_previous_values_stay() {
     // Two values in one call: the valid one is not applied either.
     let (refs, values) = ([vr("m"), vr("k_v")], [1.0, f64::INFINITY]);
     // SAFETY: live instance, two-element arrays.
-    assert_eq!(
-        unsafe { fmi2SetReal(s.c, refs.as_ptr(), 2, values.as_ptr()) },
-        ERROR
-    );
+    assert_eq!(unsafe { fmi2SetReal(s.c, refs.as_ptr(), 2, values.as_ptr()) }, ERROR);
     // SAFETY: live instance.
     assert_eq!(unsafe { fmi2SetReal(s.c, &999, 1, &1.0) }, ERROR);
     assert!(s.last_message().contains("value reference 999"));
     s.init(1e-4);
     assert_eq!((s.get("m"), s.get("k_v"), s.get("f")), (9.864, 8264.0, 5.0));
-    assert_eq!(
-        s.set("l", 2.0),
-        ERROR,
-        "fixed parameter after initialization"
-    );
+    assert_eq!(s.set("l", 2.0), ERROR, "fixed parameter after initialization");
     assert!(s.last_message().contains("fixed parameter"));
     assert_eq!(s.set("x", f64::NAN), ERROR);
     assert_eq!(s.set("x", 0.001), OK, "inputs can be set between steps");
@@ -122,11 +94,7 @@ fn inconsistent_parameters_are_reported_at_initialization() {
         assert_eq!(fmi2EnterInitializationMode(s.c), ERROR);
         assert!(s.last_message().contains("d = 1.5") && s.last_message().contains("l = 1"));
     }
-    assert_eq!(
-        s.set("d", 0.75),
-        OK,
-        "the instance is still in the instantiated state"
-    );
+    assert_eq!(s.set("d", 0.75), OK, "the instance is still in the instantiated state");
     s.init(1e-4);
 }
 
@@ -137,11 +105,7 @@ fn step_arguments_are_checked() {
     for h in [0.0, -1e-3, f64::NAN] {
         assert_eq!(s.step(0.0, h), ERROR, "h = {h}");
     }
-    assert_eq!(
-        s.step(0.5, 1e-3),
-        ERROR,
-        "communication point ahead of the FMU's time"
-    );
+    assert_eq!(s.step(0.5, 1e-3), ERROR, "communication point ahead of the FMU's time");
     assert!(s.last_message().contains("does not match"));
     // Rounding drift of an accumulating master clock is tolerated.
     let mut t = 0.0;
@@ -175,27 +139,13 @@ fn divergence_ends_the_step_with_discard_and_last_successful_time() {
     // An anchor displacement of 1e300 m overflows the fibre force.
     assert_eq!(s.set("x", 1e300), OK);
     assert_eq!(s.step(0.005, 1e-3), DISCARD);
-    assert!(
-        s.last_message().contains("last successful time"),
-        "{}",
-        s.last_message()
-    );
+    assert!(s.last_message().contains("last successful time"), "{}", s.last_message());
     let (mut terminated, mut t) = (0, f64::NAN);
     // SAFETY: live instance, valid out pointers.
     unsafe {
-        assert_eq!(
-            fmi2GetBooleanStatus(s.c, FMI2_TERMINATED, &mut terminated),
-            OK
-        );
-        assert_eq!(
-            fmi2GetRealStatus(s.c, FMI2_LAST_SUCCESSFUL_TIME, &mut t),
-            OK
-        );
-        assert_eq!(
-            fmi2Terminate(s.c),
-            OK,
-            "terminate is allowed after a failed step"
-        );
+        assert_eq!(fmi2GetBooleanStatus(s.c, FMI2_TERMINATED, &mut terminated), OK);
+        assert_eq!(fmi2GetRealStatus(s.c, FMI2_LAST_SUCCESSFUL_TIME, &mut t), OK);
+        assert_eq!(fmi2Terminate(s.c), OK, "terminate is allowed after a failed step");
     }
     assert_eq!((terminated, t), (FMI2_TRUE, 0.005));
     assert!(s.get("phi").is_finite());
@@ -217,11 +167,7 @@ fn absurd_stiffness_is_discarded() {
     // the resolution of time at once.
     let s = stiff_slave(1e22);
     assert_eq!(s.step(0.0, 1.0), DISCARD);
-    assert!(
-        s.last_message().contains("too stiff"),
-        "{}",
-        s.last_message()
-    );
+    assert!(s.last_message().contains("too stiff"), "{}", s.last_message());
 }
 
 #[test]
@@ -231,11 +177,7 @@ fn excessive_work_is_discarded_in_bounded_time() {
     let s = stiff_slave(1e16);
     let started = std::time::Instant::now();
     assert_eq!(s.step(0.0, 1.0), DISCARD);
-    assert!(
-        s.last_message().contains("integration steps"),
-        "{}",
-        s.last_message()
-    );
+    assert!(s.last_message().contains("integration steps"), "{}", s.last_message());
     // A hang detector, not a benchmark: the budget is ~0.2 s in release.
     assert!(started.elapsed().as_secs() < 60);
 }

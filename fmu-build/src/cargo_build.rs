@@ -40,10 +40,7 @@ pub fn build_library(root: &Path, target_dir: &Path) -> Result<PathBuf> {
     }
     let library = target_dir.join("release").join(format!("lib{LIB_NAME}.so"));
     if !library.is_file() {
-        return Err(Error::new(format!(
-            "`{command}` succeeded but left no {}",
-            library.display()
-        )));
+        return Err(Error::new(format!("`{command}` succeeded but left no {}", library.display())));
     }
     Ok(library)
 }

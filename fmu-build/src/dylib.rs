@@ -28,11 +28,7 @@ impl Library {
     /// `F` must be an `extern "C"` function pointer type matching the symbol's real signature,
     /// and the result must not be called after this library is dropped.
     pub unsafe fn symbol<F: Copy>(&self, name: &CStr) -> Result<F> {
-        assert_eq!(
-            size_of::<F>(),
-            size_of::<*mut c_void>(),
-            "not a function pointer"
-        );
+        assert_eq!(size_of::<F>(), size_of::<*mut c_void>(), "not a function pointer");
         // SAFETY: `handle` is a live dlopen handle and `name` is NUL-terminated. dlerror is called
         // first to clear any stale error, so a later one belongs to this lookup.
         let address = unsafe {

@@ -47,9 +47,7 @@ fn parse_args(args: impl IntoIterator<Item = OsString>) -> Result<Option<Options
             Some("--help" | "-h") => return Ok(None),
             Some("--no-run") => options.no_run = true,
             Some("--out") => {
-                let path = args
-                    .next()
-                    .ok_or_else(|| Error::new("--out needs a path"))?;
+                let path = args.next().ok_or_else(|| Error::new("--out needs a path"))?;
                 options.out = Some(path.into());
             }
             _ => return Err(Error::new(format!("unknown argument {arg:?}"))),
@@ -84,18 +82,14 @@ fn run(options: &Options) -> Result<()> {
     let target_dir = cargo_build::target_dir(&root)?;
     let library = cargo_build::build_library(&root, &target_dir)?;
 
-    let xml_path = root
-        .join("modelDescription")
-        .join(package::MODEL_DESCRIPTION);
+    let xml_path = root.join("modelDescription").join(package::MODEL_DESCRIPTION);
     let xml =
         std::fs::read_to_string(&xml_path).context(format!("reading {}", xml_path.display()))?;
     let model = ModelDescription::parse(&xml).context(xml_path.display())?;
     let binary = std::fs::read(&library).context(format!("reading {}", library.display()))?;
     let fmu = match &options.out {
         Some(out) => out.clone(),
-        None => target_dir
-            .join("fmu")
-            .join(format!("{}.fmu", model.model_identifier)),
+        None => target_dir.join("fmu").join(format!("{}.fmu", model.model_identifier)),
     };
     package::write_fmu(&fmu, xml.as_bytes(), &model.model_identifier, &binary)?;
     let size = std::fs::metadata(&fmu).context(fmu.display())?.len();
@@ -126,17 +120,11 @@ fn print_summary(report: &runner::Report) {
     );
     for (name, force) in [("F_v1", f_v1), ("F_v2", f_v2)] {
         let peak = force.max;
-        println!(
-            "peak {name}:        {:.3} N (t = {:.3} s)",
-            peak.value, peak.time
-        );
+        println!("peak {name}:        {:.3} N (t = {:.3} s)", peak.value, peak.time);
     }
     let wall = report.wall_time.as_secs_f64();
     println!("wall time:        {wall:.3} s (simulation loop)");
-    println!(
-        "real-time factor: {:.1} (simulated time / wall time)",
-        (e.stop - e.start) / wall
-    );
+    println!("real-time factor: {:.1} (simulated time / wall time)", (e.stop - e.start) / wall);
 }
 
 #[cfg(test)]

@@ -60,9 +60,7 @@ impl ModelDescription {
                 b"fmiModelDescription" => {
                     let version = required(element, "fmiVersion")?;
                     if version != "2.0" {
-                        return Err(Error::new(format!(
-                            "fmiVersion is {version:?}, not \"2.0\""
-                        )));
+                        return Err(Error::new(format!("fmiVersion is {version:?}, not \"2.0\"")));
                     }
                     guid = Some(required(element, "guid")?);
                 }
@@ -75,11 +73,7 @@ impl ModelDescription {
                     let value_reference = vr.parse().map_err(|_| {
                         Error::new(format!("variable {name}: bad valueReference {vr:?}"))
                     })?;
-                    let variable = Variable {
-                        name,
-                        value_reference,
-                        is_real: false,
-                    };
+                    let variable = Variable { name, value_reference, is_real: false };
                     if is_empty {
                         variables.push(variable);
                     } else {
@@ -122,13 +116,9 @@ impl Experiment {
         let number = |name: &str| -> Result<Option<f64>> {
             optional(element, name)?
                 .map(|text| {
-                    text.trim()
-                        .parse::<f64>()
-                        .ok()
-                        .filter(|x| x.is_finite())
-                        .ok_or_else(|| {
-                            Error::new(format!("DefaultExperiment: bad {name} {text:?}"))
-                        })
+                    text.trim().parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| {
+                        Error::new(format!("DefaultExperiment: bad {name} {text:?}"))
+                    })
                 })
                 .transpose()
         };
@@ -152,9 +142,7 @@ impl Experiment {
 
 fn optional(element: &BytesStart, name: &str) -> Result<Option<String>> {
     let tag = String::from_utf8_lossy(element.local_name().as_ref()).into_owned();
-    let attribute = element
-        .try_get_attribute(name)
-        .context(format!("{tag}: bad attributes"))?;
+    let attribute = element.try_get_attribute(name).context(format!("{tag}: bad attributes"))?;
     attribute
         .map(|a| a.unescape_value().map(|v| v.into_owned()))
         .transpose()
@@ -188,12 +176,7 @@ mod tests {
         let md = ModelDescription::parse(MODEL).unwrap();
         assert_eq!(md.guid, "{f8a3c54a-88de-4b56-ae9e-8b60b30f5784}");
         assert_eq!(md.model_identifier, "FibrePendulum");
-        let expected = Experiment {
-            start: 0.0,
-            stop: 10.0,
-            tolerance: 1e-4,
-            step: 1e-3,
-        };
+        let expected = Experiment { start: 0.0, stop: 10.0, tolerance: 1e-4, step: 1e-3 };
         assert_eq!(md.experiment, expected);
         let vr = |name| md.real_value_reference(name).unwrap();
         assert_eq!([vr("phi"), vr("F_v1"), vr("F_v2")], [10, 12, 13]);
@@ -204,10 +187,8 @@ mod tests {
 
     #[test]
     fn start_time_defaults_to_zero() {
-        let xml = minimal(
-            r#"<DefaultExperiment stopTime="2" tolerance="1e-6" stepSize="0.5"/>"#,
-            "",
-        );
+        let xml =
+            minimal(r#"<DefaultExperiment stopTime="2" tolerance="1e-6" stepSize="0.5"/>"#, "");
         let md = ModelDescription::parse(&xml).unwrap();
         assert_eq!(md.experiment.start, 0.0);
         assert_eq!(md.experiment.step, 0.5);
@@ -216,14 +197,8 @@ mod tests {
     #[test]
     fn rejects_incomplete_or_inconsistent_experiments() {
         for (experiment, needle) in [
-            (
-                r#"<DefaultExperiment stopTime="1" tolerance="1e-6"/>"#,
-                "lacks stepSize",
-            ),
-            (
-                r#"<DefaultExperiment stopTime="x" tolerance="1" stepSize="1"/>"#,
-                "bad stopTime",
-            ),
+            (r#"<DefaultExperiment stopTime="1" tolerance="1e-6"/>"#, "lacks stepSize"),
+            (r#"<DefaultExperiment stopTime="x" tolerance="1" stepSize="1"/>"#, "bad stopTime"),
             (
                 r#"<DefaultExperiment stopTime="0" tolerance="1" stepSize="1"/>"#,
                 "startTime < stopTime",
@@ -243,11 +218,7 @@ mod tests {
         let experiment = r#"<DefaultExperiment stopTime="1" tolerance="1" stepSize="1"/>"#;
         let md = ModelDescription::parse(&minimal(experiment, variables)).unwrap();
         assert_eq!(md.real_value_reference("a&b").unwrap(), 7);
-        assert!(md
-            .real_value_reference("n")
-            .unwrap_err()
-            .to_string()
-            .contains("not a Real"));
+        assert!(md.real_value_reference("n").unwrap_err().to_string().contains("not a Real"));
         assert!(md.real_value_reference("a").is_err());
     }
 

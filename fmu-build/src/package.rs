@@ -35,8 +35,7 @@ pub fn write_fmu(
         .and_then(|file| {
             let file = write_archive(file, model_description, model_identifier, binary)
                 .context(format!("writing {}", temp.display()))?;
-            file.sync_all()
-                .context(format!("syncing {}", temp.display()))
+            file.sync_all().context(format!("syncing {}", temp.display()))
         })
         .and_then(|()| fs::rename(&temp, out).context(format!("renaming to {}", out.display())));
     if written.is_err() {
@@ -49,17 +48,11 @@ pub fn write_fmu(
 pub fn extract(fmu: &Path, dir: &Path) -> Result<()> {
     let file = File::open(fmu).context(format!("opening {}", fmu.display()))?;
     let mut archive = ZipArchive::new(file).context(format!("reading {}", fmu.display()))?;
-    archive.extract(dir).context(format!(
-        "extracting {} into {}",
-        fmu.display(),
-        dir.display()
-    ))
+    archive.extract(dir).context(format!("extracting {} into {}", fmu.display(), dir.display()))
 }
 
 fn temp_path(out: &Path) -> PathBuf {
-    let name = out
-        .file_name()
-        .map_or_else(Default::default, |n| n.to_string_lossy());
+    let name = out.file_name().map_or_else(Default::default, |n| n.to_string_lossy());
     out.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
 }
 
@@ -104,12 +97,7 @@ mod tests {
         let names: Vec<_> = archive.file_names().collect();
         assert_eq!(
             names,
-            [
-                "modelDescription.xml",
-                "binaries/",
-                "binaries/linux64/",
-                "binaries/linux64/M.so"
-            ]
+            ["modelDescription.xml", "binaries/", "binaries/linux64/", "binaries/linux64/M.so"]
         );
         for (name, content) in [(MODEL_DESCRIPTION, XML), ("binaries/linux64/M.so", BINARY)] {
             let mut entry = archive.by_name(name).unwrap();

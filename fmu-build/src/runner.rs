@@ -46,14 +46,8 @@ pub struct Range {
 
 impl Range {
     const EMPTY: Self = Self {
-        min: Sample {
-            time: f64::NAN,
-            value: f64::INFINITY,
-        },
-        max: Sample {
-            time: f64::NAN,
-            value: f64::NEG_INFINITY,
-        },
+        min: Sample { time: f64::NAN, value: f64::INFINITY },
+        max: Sample { time: f64::NAN, value: f64::NEG_INFINITY },
     };
 
     fn include(&mut self, sample: Sample) {
@@ -78,9 +72,7 @@ pub fn run(fmu: &Path) -> Result<Report> {
     for (vr, name) in value_references.iter_mut().zip(OUTPUTS) {
         *vr = model.real_value_reference(name)?;
     }
-    let binary = dir
-        .path()
-        .join(package::binary_entry(&model.model_identifier));
+    let binary = dir.path().join(package::binary_entry(&model.model_identifier));
     let library = Library::open(&binary)?;
     // SAFETY: the binary is an FMI 2.0 one, as its model description says; `api` is declared
     // after `library`, so it goes out of scope before the library is closed.
@@ -129,12 +121,7 @@ fn simulate(
     let wall_time = began.elapsed();
     instance.call("fmi2Terminate", api.terminate)?;
     drop(instance); // fmi2FreeInstance
-    Ok(Report {
-        experiment,
-        steps,
-        wall_time,
-        ranges,
-    })
+    Ok(Report { experiment, steps, wall_time, ranges })
 }
 
 /// Adds the outputs at `time` to their ranges; a non-finite output is an error.
@@ -152,11 +139,8 @@ fn record(ranges: &mut [Range], time: f64, outputs: [f64; OUTPUTS.len()]) -> Res
 fn step_count(experiment: &Experiment) -> usize {
     let exact = (experiment.stop - experiment.start) / experiment.step;
     let nearest = exact.round();
-    let steps = if (exact - nearest).abs() <= 1e-9 * nearest.max(1.0) {
-        nearest
-    } else {
-        exact.ceil()
-    };
+    let steps =
+        if (exact - nearest).abs() <= 1e-9 * nearest.max(1.0) { nearest } else { exact.ceil() };
     steps.max(1.0) as usize
 }
 
@@ -190,9 +174,7 @@ fn check_platform(api: &Api) -> Result<()> {
         // SAFETY: both functions take no arguments and return a static string or NULL.
         let found = unsafe { c_text(function()) };
         if found != expected {
-            return Err(Error::new(format!(
-                "{name} returned {found:?}, not {expected:?}"
-            )));
+            return Err(Error::new(format!("{name} returned {found:?}, not {expected:?}")));
         }
     }
     Ok(())
@@ -212,9 +194,7 @@ impl<'a> Instance<'a> {
     fn new(api: &'a Api, name: &str, guid: &str, resource_uri: &str) -> Result<Self> {
         let strings = [name, guid, resource_uri].map(CString::new);
         let [Ok(name), Ok(guid), Ok(resource_uri)] = strings else {
-            return Err(Error::new(
-                "instance name, GUID or resource URI contains a NUL byte",
-            ));
+            return Err(Error::new("instance name, GUID or resource URI contains a NUL byte"));
         };
         let callbacks = Box::new(CallbackFunctions {
             logger: logger(),
@@ -287,10 +267,7 @@ impl<'a> Instance<'a> {
     fn do_step(&mut self, time: f64, step: f64) -> Result<()> {
         // SAFETY: `component` is live; all arguments are plain values.
         let status = unsafe { (self.api.do_step)(self.component, time, step, fmi2::TRUE) };
-        self.check(
-            status,
-            format_args!("fmi2DoStep(t = {time} s, h = {step} s)"),
-        )
+        self.check(status, format_args!("fmi2DoStep(t = {time} s, h = {step} s)"))
     }
 
     fn get_real(&mut self, vrs: &[fmi2::ValueReference], values: &mut [f64]) -> Result<()> {
@@ -380,12 +357,7 @@ mod tests {
     use super::*;
 
     fn experiment(start: f64, stop: f64, step: f64) -> Experiment {
-        Experiment {
-            start,
-            stop,
-            tolerance: 1e-4,
-            step,
-        }
+        Experiment { start, stop, tolerance: 1e-4, step }
     }
 
     #[test]
@@ -398,10 +370,8 @@ mod tests {
         assert_eq!(communication_point(&e, steps, steps), 10.0);
         // Each step size is the exact difference, so t + h lands on the next point.
         for i in 0..steps {
-            let (t, next) = (
-                communication_point(&e, steps, i),
-                communication_point(&e, steps, i + 1),
-            );
+            let (t, next) =
+                (communication_point(&e, steps, i), communication_point(&e, steps, i + 1));
             assert_eq!(t + (next - t), next, "step {i}");
         }
     }
@@ -422,10 +392,7 @@ mod tests {
         record(&mut ranges, 1.0, [-1.0, 7.0, 1.0]).unwrap();
         record(&mut ranges, 2.0, [2.0, 6.0, 1.0]).unwrap();
         let sample = |time, value| Sample { time, value };
-        assert_eq!(
-            (ranges[0].min, ranges[0].max),
-            (sample(1.0, -1.0), sample(2.0, 2.0))
-        );
+        assert_eq!((ranges[0].min, ranges[0].max), (sample(1.0, -1.0), sample(2.0, 2.0)));
         assert_eq!(ranges[1].max, sample(1.0, 7.0));
         assert_eq!(ranges[2].max, sample(0.0, 1.0), "the first of equal peaks");
         let error = record(&mut ranges, 3.0, [0.0, f64::NAN, 0.0]).unwrap_err();

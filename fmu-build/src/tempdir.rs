@@ -11,9 +11,7 @@ impl TempDir {
     /// Creates `<temp>/<prefix>-<pid>-<nanos>-<n>` (an absolute path); never reuses an existing one.
     pub fn new(prefix: &str) -> Result<Self> {
         static COUNTER: AtomicU32 = AtomicU32::new(0);
-        let nanos = SystemTime::now()
-            .duration_since(UNIX_EPOCH)
-            .map_or(0, |d| d.subsec_nanos());
+        let nanos = SystemTime::now().duration_since(UNIX_EPOCH).map_or(0, |d| d.subsec_nanos());
         let n = COUNTER.fetch_add(1, Ordering::Relaxed);
         let name = format!("{prefix}-{}-{nanos}-{n}", std::process::id());
         let path = std::path::absolute(std::env::temp_dir().join(name))
