@@ -36,7 +36,7 @@ type Node = (Vec2, Vec2);
 /// Where each state lives in the state vector.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Layout {
-    n: usize,
+    pub(crate) n: usize,
 }
 
 impl Layout {
@@ -76,11 +76,11 @@ pub struct FibreState {
 /// The model for one parameter set.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Model {
-    p: Parameters,
-    layout: Layout,
-    segment: FibreLaw,
+    pub(crate) p: Parameters,
+    pub(crate) layout: Layout,
+    pub(crate) segment: FibreLaw,
     /// `1/m_p` of a point mass (unused without masses).
-    inv_mass: f64,
+    pub(crate) inv_mass: f64,
 }
 
 impl Model {
@@ -127,14 +127,14 @@ impl Model {
 
     /// Anchor nodes B and C (eq. 4 with the input `x`).
     #[inline]
-    fn anchors(&self, exc: &Excitation, t: f64) -> [Node; 2] {
+    pub(crate) fn anchors(&self, exc: &Excitation, t: f64) -> [Node; 2] {
         let an = exc.anchors(t);
         [([self.p.a + an.x_b, 0.0], [an.v_b, 0.0]), ([-self.p.a + an.x_c, 0.0], [an.v_c, 0.0])]
     }
 
     /// Node `j` (0 = D, n+1 = anchor) of fibre `f`.
     #[inline]
-    fn node(&self, f: usize, j: usize, y: &[f64], d: Node, anchor: Node) -> Node {
+    pub(crate) fn node(&self, f: usize, j: usize, y: &[f64], d: Node, anchor: Node) -> Node {
         if j == 0 {
             d
         } else if j > self.layout.n {
