@@ -61,7 +61,10 @@ impl Excitation {
         let (psi, psi_rate) = self.psi.at(t);
         let w = TAU * self.f;
         let (sb, cb) = (w * t).sin_cos();
-        let (sc, cc) = (w * t + psi).sin_cos();
+        // sin/cos(ωt + ψ) by the addition theorem: ψ is usually constant (0),
+        // so this saves a second sin_cos of ωt in every RHS evaluation.
+        let (sp, cp) = if psi == 0.0 { (0.0, 1.0) } else { psi.sin_cos() };
+        let (sc, cc) = (sb * cp + cb * sp, cb * cp - sb * sp);
         Anchors {
             x_b: x + self.x0 * sb,
             v_b: v + self.x0 * w * cb,

@@ -64,7 +64,8 @@ impl Element {
         // sqrt rather than hypot: lengths here are far from overflow, and
         // hypot costs several times more in the hot loop.
         let length = (r[0] * r[0] + r[1] * r[1]).sqrt();
-        let unit = [r[0] / length, r[1] / length];
+        let inv = 1.0 / length;
+        let unit = [r[0] * inv, r[1] * inv];
         let rate = unit[0] * (vq[0] - vp[0]) + unit[1] * (vq[1] - vp[1]);
         Self { length, unit, rate }
     }

@@ -51,16 +51,28 @@ impl Layout {
         4 * self.n
     }
 
-    /// Offset of `[x, y, ẋ, ẏ]` of mass `j` (1..=n) of fibre `fibre` (0 or 1).
+    /// Offset of `[x, y, ẋ, ẏ]` of mass `j` (1..=n) of fibre `fibre` (0 or 1):
+    /// `4(n − j)` for fibre 1 (reversed), `4n + 2 + 4(j − 1)` for fibre 2.
     #[inline]
     pub fn mass(&self, fibre: usize, j: usize) -> usize {
+        let (base, stride) = self.mass_base_stride(fibre);
+        base.wrapping_add_signed(stride * j as isize)
+    }
+
+    /// `mass(fibre, j) = base + stride·j`.
+    #[inline]
+    fn mass_base_stride(&self, fibre: usize) -> (usize, isize) {
         if fibre == 0 {
-            4 * (self.n - j)
+            (4 * self.n, -4)
         } else {
-            4 * self.n + 2 + 4 * (j - 1)
+            (4 * self.n - 2, 4)
         }
     }
 }
+
+/// Largest `n_masses` (the model description's `max`): bounds the stack
+/// buffer of segment forces.
+pub const MAX_MASSES: usize = 50;
 
 /// Fibre forces and geometry at one instant.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -86,6 +98,7 @@ pub struct Model {
 impl Model {
     pub fn new(p: &Parameters) -> Self {
         let n = p.n_masses;
+        assert!(n <= MAX_MASSES, "n_masses = {n} exceeds {MAX_MASSES}");
         let s = p.segments() as f64;
         Self {
             p: *p,
@@ -156,49 +169,43 @@ impl Model {
         anchor: Node,
         mut visit: impl FnMut(usize, &Element, f64),
     ) {
-        let mut from = d;
-        for j in 0..=self.layout.n {
-            let to = self.node(f, j + 1, y, d, anchor);
+        let (base, stride) = self.layout.mass_base_stride(f);
+        let n = self.layout.n;
+        let mut segment = |j: usize, from: Node, to: Node| {
             let e = Element::between(from.0, from.1, to.0, to.1);
             visit(j, &e, self.segment.tension(e.length, e.rate));
+        };
+        let mut from = d;
+        for j in 1..=n {
+            let o = base.wrapping_add_signed(stride * j as isize);
+            let m = &y[o..o + 4];
+            let to = ([m[0], m[1]], [m[2], m[3]]);
+            segment(j - 1, from, to);
             from = to;
         }
+        segment(n, from, anchor);
     }
 
     /// Right-hand side `dy/dt`.
     pub fn derivatives(&self, exc: &Excitation, t: f64, y: &[f64], dy: &mut [f64]) {
-        let (n, lay, inv_m) = (self.layout.n, self.layout, self.inv_mass);
+        let (n, lay, inv_m, g) = (self.layout.n, self.layout, self.inv_mass, self.p.g);
         let pend = lay.pendulum();
         let (phi, omega) = (y[pend], y[pend + 1]);
         let d = attachment(self.p.d, phi, omega);
-        let anchors = self.anchors(exc, t);
-        for f in 0..2 {
+        let mut torque = gravity_moment(self.p.m, self.p.g, self.p.l, phi);
+        // Segment j pulls node j towards node j+1 with T_j u_j, node j+1 back.
+        let mut pull = [[0.0; 2]; MAX_MASSES + 1];
+        for (f, &anchor) in self.anchors(exc, t).iter().enumerate() {
+            self.walk(f, y, d, anchor, |j, e, tension| {
+                pull[j] = [tension * e.unit[0], tension * e.unit[1]];
+            });
+            torque += moment(d.0, pull[0]);
             for j in 1..=n {
                 let o = lay.mass(f, j);
-                dy[o] = y[o + 2];
-                dy[o + 1] = y[o + 3];
-                dy[o + 2] = 0.0;
-                dy[o + 3] = -self.p.g;
+                let (v, a) =
+                    (&y[o + 2..o + 4], [pull[j][0] - pull[j - 1][0], pull[j][1] - pull[j - 1][1]]);
+                dy[o..o + 4].copy_from_slice(&[v[0], v[1], a[0] * inv_m, a[1] * inv_m - g]);
             }
-        }
-        let mut torque = gravity_moment(self.p.m, self.p.g, self.p.l, phi);
-        for (f, &anchor) in anchors.iter().enumerate() {
-            self.walk(f, y, d, anchor, |j, e, tension| {
-                // The segment pulls node j towards node j+1 and vice versa.
-                let force = [tension * e.unit[0], tension * e.unit[1]];
-                if j == 0 {
-                    torque += moment(d.0, force);
-                } else {
-                    let o = lay.mass(f, j);
-                    dy[o + 2] += force[0] * inv_m;
-                    dy[o + 3] += force[1] * inv_m;
-                }
-                if j < n {
-                    let o = lay.mass(f, j + 1);
-                    dy[o + 2] -= force[0] * inv_m;
-                    dy[o + 3] -= force[1] * inv_m;
-                }
-            });
         }
         dy[pend] = omega;
         dy[pend + 1] = torque / self.p.i_a;
@@ -335,6 +342,13 @@ mod tests {
         m.derivatives(&e, 0.0, &y, &mut dy);
         let o = m.layout().mass(1, 4);
         assert!(dy[o + 2].abs() < 1e-6 && (dy[o + 3] + p.g).abs() < 1e-6, "{:?}", &dy[o..o + 4]);
+    }
+
+    #[test]
+    fn stack_buffer_covers_the_declared_range() {
+        use crate::model_description::{vr, Kind, VARIABLES};
+        let v = VARIABLES.iter().find(|v| v.kind == Kind::Integer && v.vr == vr::N_MASSES);
+        assert_eq!(v.unwrap().max, Some(MAX_MASSES as f64));
     }
 
     #[test]

@@ -167,25 +167,35 @@ impl Dopri5 {
     /// fifth-order result in `y_new`, `f(t + h, y_new)` in `k[6]`, and returns
     /// the scaled RMS error estimate (infinite when not finite).
     fn try_step<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64], h: f64) -> f64 {
-        let [k1, k2, k3, k4, k5, k6, k7] = &mut self.k;
-        let s = &mut self.stage;
-        let combine = |s: &mut [f64], terms: &[(f64, &[f64])]| {
-            for (i, si) in s.iter_mut().enumerate() {
-                *si = y[i] + h * terms.iter().map(|(a, k)| a * k[i]).sum::<f64>();
-            }
-        };
-        combine(s, &[(A21, k1)]);
+        let n = y.len();
+        let [k1, k2, k3, k4, k5, k6, k7] = self.k.each_mut().map(|k| &mut k[..n]);
+        let (s, y_new) = (&mut self.stage[..n], &mut self.y_new[..n]);
+        // Explicit loops over equal-length slices: bounds checks vanish and
+        // the stage sums vectorise.
+        for i in 0..n {
+            s[i] = y[i] + h * A21 * k1[i];
+        }
         sys.rhs(t + C2 * h, s, k2);
-        combine(s, &[(A31, k1), (A32, k2)]);
+        for i in 0..n {
+            s[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
+        }
         sys.rhs(t + C3 * h, s, k3);
-        combine(s, &[(A41, k1), (A42, k2), (A43, k3)]);
+        for i in 0..n {
+            s[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
+        }
         sys.rhs(t + C4 * h, s, k4);
-        combine(s, &[(A51, k1), (A52, k2), (A53, k3), (A54, k4)]);
+        for i in 0..n {
+            s[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
+        }
         sys.rhs(t + C5 * h, s, k5);
-        combine(s, &[(A61, k1), (A62, k2), (A63, k3), (A64, k4), (A65, k5)]);
+        for i in 0..n {
+            s[i] = y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
+        }
         sys.rhs(t + h, s, k6);
-        let y_new = &mut self.y_new;
-        combine(y_new, &[(A71, k1), (A73, k3), (A74, k4), (A75, k5), (A76, k6)]);
+        for i in 0..n {
+            y_new[i] =
+                y[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
+        }
         sys.rhs(t + h, y_new, k7);
         self.stats.rhs_evals += 6;
         let mut sum = 0.0;
@@ -195,8 +205,10 @@ impl Dopri5 {
             let scale = self.tol.atol + self.tol.rtol * y[i].abs().max(y_new[i].abs());
             sum += (e / scale) * (e / scale);
         }
-        let err = (sum / y.len() as f64).sqrt();
-        if err.is_finite() && k7.iter().all(|v| v.is_finite()) {
+        // A non-finite stage reaches `sum` through the error weights (E7 ≠ 0
+        // covers k7, whose values the next step reuses).
+        let err = (sum / n as f64).sqrt();
+        if err.is_finite() {
             err
         } else {
             f64::INFINITY
