@@ -5,23 +5,39 @@ use crate::model_description::{vr, VARIABLES};
 use crate::physics::excitation::Excitation;
 use crate::physics::model::Model;
 use crate::physics::parameters::Parameters;
-use crate::solver::{Dopri5, OdeSystem, SolverError, Stats, Tolerance};
+use crate::solver::{Dopri5, OdeSystem, Outcome, SolverError, Stats, Tolerance};
 use crate::values::Values;
 
-/// Upper bound of attempted solver steps in one call of [`Simulation::advance`]:
-/// about a second of computation, so an absurdly stiff system fails instead of hanging.
-pub const MAX_STEPS_PER_ADVANCE: u64 = 2_000_000;
+/// Budget of attempted solver steps for one call of [`Simulation::advance`]:
+/// a base plus a rate per simulated second. The default case needs 3e4
+/// steps/s (n = 10) and about 8e5 at n = 50; an absurdly stiff parameter set
+/// needs far more and fails instead of hanging.
+pub fn step_budget(span: f64) -> u64 {
+    const BASE: f64 = 2e5;
+    const PER_SECOND: f64 = 2e6;
+    (BASE + PER_SECOND * span.max(0.0)).min(1e12) as u64
+}
 
-/// The model and the excitation form the ODE the solver integrates.
+/// The model, the excitation and the branches of eq. 2 form the ODE the
+/// solver integrates.
 struct Rhs<'a> {
     model: &'a Model,
     excitation: &'a Excitation,
+    taut: &'a [bool],
 }
 
 impl OdeSystem for Rhs<'_> {
     #[inline]
     fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
-        self.model.derivatives(self.excitation, t, y, dy);
+        self.model.derivatives(self.excitation, t, y, self.taut, dy);
+    }
+
+    fn switch_count(&self) -> usize {
+        self.model.switch_count()
+    }
+
+    fn switches(&self, t: f64, y: &[f64], g: &mut [f64]) {
+        self.model.switches(self.excitation, t, y, g);
     }
 }
 
@@ -32,6 +48,10 @@ pub struct Simulation {
     pub excitation: Excitation,
     t: f64,
     y: Vec<f64>,
+    /// Branch of eq. 2 of every segment (taut or slack), as the solver holds it.
+    taut: Vec<bool>,
+    /// Switching functions (segment elongations), scratch.
+    elongation: Vec<f64>,
     solver: Dopri5,
 }
 
@@ -41,7 +61,9 @@ impl Simulation {
         let model = Model::new(params);
         let y = model.initial_state(&excitation, t_start);
         let solver = Dopri5::new(y.len(), Tolerance::uniform(tolerance));
-        Self { model, excitation, t: t_start, y, solver }
+        let switches = model.switch_count();
+        let (taut, elongation) = (vec![false; switches], vec![0.0; switches]);
+        Self { model, excitation, t: t_start, y, taut, elongation, solver }
     }
 
     /// Current time [s].
@@ -68,11 +90,35 @@ impl Simulation {
         }
     }
 
-    /// Integrates to exactly `t_end`. On error the state stays at the last
-    /// accepted solver step, whose time [`Self::time`] reports.
+    /// Integrates to exactly `t_end`, switching segments between slack and
+    /// taut where their elongation changes sign. On error the state stays at
+    /// the last accepted solver step, whose time [`Self::time`] reports.
     pub fn advance(&mut self, t_end: f64) -> Result<(), SolverError> {
-        let rhs = Rhs { model: &self.model, excitation: &self.excitation };
-        self.solver.integrate(&rhs, &mut self.t, &mut self.y, t_end, MAX_STEPS_PER_ADVANCE)
+        let total = step_budget(t_end - self.t);
+        let mut budget = total;
+        loop {
+            // Inputs may have jumped since the last call: branches from the state.
+            self.model.branches(
+                &self.excitation,
+                self.t,
+                &self.y,
+                &mut self.taut,
+                &mut self.elongation,
+            );
+            let rhs = Rhs { model: &self.model, excitation: &self.excitation, taut: &self.taut };
+            let before = self.solver.stats();
+            let outcome = self.solver.integrate(&rhs, &mut self.t, &mut self.y, t_end, budget)?;
+            let after = self.solver.stats();
+            budget = budget.saturating_sub(
+                after.accepted + after.rejected - before.accepted - before.rejected,
+            );
+            if outcome == Outcome::Reached {
+                return Ok(());
+            }
+            if budget == 0 {
+                return Err(SolverError::TooManySteps { t: self.t, steps: total });
+            }
+        }
     }
 
     /// Mechanical energy of the pendulum and fibres [J].

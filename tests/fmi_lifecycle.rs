@@ -154,6 +154,7 @@ fn divergence_ends_the_step_with_discard_and_last_successful_time() {
 /// A slave whose fibres are `k_v` stiff, released from 0.01 rad.
 fn stiff_slave(k_v: f64) -> Slave {
     let s = Slave::new();
+    assert_eq!(s.set_any("n_masses", 0.0), OK);
     assert_eq!(s.set("k_v", k_v), OK);
     assert_eq!(s.set("b_v", 0.0), OK);
     assert_eq!(s.set("phi_start", 0.01), OK);
@@ -172,13 +173,13 @@ fn absurd_stiffness_is_discarded() {
 
 #[test]
 fn excessive_work_is_discarded_in_bounded_time() {
-    // k_v = 1e16 N/m: ~1e-7 s explicit steps, 1e7 of them for one 1 s step,
-    // more than the per-step budget (MAX_STEPS_PER_ADVANCE).
+    // k_v = 1e16 N/m: ~1e-7 s explicit steps, 1e6 of them for a 0.1 s step,
+    // more than its budget (simulation::step_budget: 4e5).
     let s = stiff_slave(1e16);
     let started = std::time::Instant::now();
-    assert_eq!(s.step(0.0, 1.0), DISCARD);
+    assert_eq!(s.step(0.0, 0.1), DISCARD);
     assert!(s.last_message().contains("integration steps"), "{}", s.last_message());
-    // A hang detector, not a benchmark: the budget is ~0.2 s in release.
+    // A hang detector, not a benchmark: the budget takes ~0.1 s in release.
     assert!(started.elapsed().as_secs() < 60);
 }
 

@@ -25,16 +25,21 @@ impl FibreLaw {
     /// shortens quickly negative, unless `clamp` is set.
     #[inline]
     pub fn tension(&self, length: f64, rate: f64) -> f64 {
-        let elongation = length - self.rest;
-        if elongation > 0.0 {
-            let force = self.k * elongation + self.b * rate;
-            if self.clamp {
-                force.max(0.0)
-            } else {
-                force
-            }
+        self.branch_tension(length, rate, length > self.rest)
+    }
+
+    /// Eq. 2 on a given branch: the taut law `k (l − l0) + b dl/dt` (clamped
+    /// at zero with `clamp`), or zero when slack.
+    #[inline]
+    pub fn branch_tension(&self, length: f64, rate: f64, taut: bool) -> f64 {
+        if !taut {
+            return 0.0;
+        }
+        let force = self.k * (length - self.rest) + self.b * rate;
+        if self.clamp {
+            force.max(0.0)
         } else {
-            0.0
+            force
         }
     }
 

@@ -29,6 +29,7 @@ use super::excitation::Excitation;
 use super::fibre::{Element, FibreLaw, Vec2};
 use super::parameters::Parameters;
 use super::pendulum::{attachment, gravity_moment, moment};
+use crate::solver::events::side;
 
 /// Position and velocity of a node.
 type Node = (Vec2, Vec2);
@@ -158,8 +159,8 @@ impl Model {
         }
     }
 
-    /// Calls `visit(j, element, tension)` for the segments j = 0..=n of
-    /// fibre `f`, from D to the anchor.
+    /// Calls `visit(j, element)` for the segments j = 0..=n of fibre `f`,
+    /// from D to the anchor.
     #[inline]
     fn walk(
         &self,
@@ -167,27 +168,42 @@ impl Model {
         y: &[f64],
         d: Node,
         anchor: Node,
-        mut visit: impl FnMut(usize, &Element, f64),
+        mut visit: impl FnMut(usize, &Element),
     ) {
         let (base, stride) = self.layout.mass_base_stride(f);
         let n = self.layout.n;
-        let mut segment = |j: usize, from: Node, to: Node| {
-            let e = Element::between(from.0, from.1, to.0, to.1);
-            visit(j, &e, self.segment.tension(e.length, e.rate));
-        };
         let mut from = d;
         for j in 1..=n {
             let o = base.wrapping_add_signed(stride * j as isize);
             let m = &y[o..o + 4];
             let to = ([m[0], m[1]], [m[2], m[3]]);
-            segment(j - 1, from, to);
+            visit(j - 1, &Element::between(from.0, from.1, to.0, to.1));
             from = to;
         }
-        segment(n, from, anchor);
+        visit(n, &Element::between(from.0, from.1, anchor.0, anchor.1));
     }
 
-    /// Right-hand side `dy/dt`.
-    pub fn derivatives(&self, exc: &Excitation, t: f64, y: &[f64], dy: &mut [f64]) {
+    /// Number of segments of both fibres: one switching function each.
+    pub fn switch_count(&self) -> usize {
+        2 * (self.layout.n + 1)
+    }
+
+    /// Switching functions: the elongation `l − l0` of every segment (taut
+    /// where positive), fibre 1 then fibre 2, each from D to the anchor.
+    pub fn switches(&self, exc: &Excitation, t: f64, y: &[f64], g: &mut [f64]) {
+        let pend = self.layout.pendulum();
+        let d = attachment(self.p.d, y[pend], y[pend + 1]);
+        let segments = self.layout.n + 1;
+        for (f, &anchor) in self.anchors(exc, t).iter().enumerate() {
+            self.walk(f, y, d, anchor, |j, e| g[f * segments + j] = e.length - self.segment.rest);
+        }
+    }
+
+    /// Right-hand side `dy/dt` with the segments' branches fixed: segment
+    /// `j` of fibre `f` follows eq. 2 as taut where `taut[f (n+1) + j]`, else
+    /// carries no force (indexing of [`Self::switches`]). With `taut` equal to
+    /// the signs of the switching functions this is eq. 2 exactly.
+    pub fn derivatives(&self, exc: &Excitation, t: f64, y: &[f64], taut: &[bool], dy: &mut [f64]) {
         let (n, lay, inv_m, g) = (self.layout.n, self.layout, self.inv_mass, self.p.g);
         let pend = lay.pendulum();
         let (phi, omega) = (y[pend], y[pend + 1]);
@@ -196,7 +212,9 @@ impl Model {
         // Segment j pulls node j towards node j+1 with T_j u_j, node j+1 back.
         let mut pull = [[0.0; 2]; MAX_MASSES + 1];
         for (f, &anchor) in self.anchors(exc, t).iter().enumerate() {
-            self.walk(f, y, d, anchor, |j, e, tension| {
+            let taut = &taut[f * (n + 1)..(f + 1) * (n + 1)];
+            self.walk(f, y, d, anchor, |j, e| {
+                let tension = self.segment.branch_tension(e.length, e.rate, taut[j]);
                 pull[j] = [tension * e.unit[0], tension * e.unit[1]];
             });
             torque += moment(d.0, pull[0]);
@@ -211,6 +229,14 @@ impl Model {
         dy[pend + 1] = torque / self.p.i_a;
     }
 
+    /// The branches eq. 2 selects at `(t, y)`, for [`Self::derivatives`].
+    pub fn branches(&self, exc: &Excitation, t: f64, y: &[f64], taut: &mut [bool], g: &mut [f64]) {
+        self.switches(exc, t, y, g);
+        for (b, g) in taut.iter_mut().zip(g.iter()) {
+            *b = side(*g);
+        }
+    }
+
     /// Forces on the pendulum, fibre lengths and anchor positions.
     pub fn fibres(&self, exc: &Excitation, t: f64, y: &[f64]) -> FibreState {
         let pend = self.layout.pendulum();
@@ -220,9 +246,9 @@ impl Model {
         let mut state =
             FibreState { force: [0.0; 2], length: [0.0; 2], anchor_x: [an.x_b, an.x_c] };
         for (f, &anchor) in anchors.iter().enumerate() {
-            self.walk(f, y, d, anchor, |j, e, tension| {
+            self.walk(f, y, d, anchor, |j, e| {
                 if j == 0 {
-                    state.force[f] = tension;
+                    state.force[f] = self.segment.tension(e.length, e.rate);
                 }
                 state.length[f] += e.length;
             });
@@ -266,7 +292,7 @@ impl Model {
         }
         let d = attachment(self.p.d, phi, omega);
         for (f, &anchor) in self.anchors(exc, t).iter().enumerate() {
-            self.walk(f, y, d, anchor, |_, el, _| e += self.segment.energy(el.length));
+            self.walk(f, y, d, anchor, |_, el| e += self.segment.energy(el.length));
         }
         e
     }
@@ -275,6 +301,13 @@ impl Model {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The branches of eq. 2 at `y`.
+    fn taut(m: &Model, e: &Excitation, y: &[f64]) -> Vec<bool> {
+        let (mut b, mut g) = (vec![false; m.switch_count()], vec![0.0; m.switch_count()]);
+        m.branches(e, 0.0, y, &mut b, &mut g);
+        b
+    }
 
     fn model(n: usize) -> (Model, Excitation, Parameters) {
         let p = Parameters { n_masses: n, ..Parameters::default() };
@@ -285,7 +318,7 @@ mod tests {
     fn massless_upright_rest_is_an_equilibrium() {
         let (m, e, _) = model(0);
         let mut dy = [1.0; 2];
-        m.derivatives(&e, 0.0, &[0.0, 0.0], &mut dy);
+        m.derivatives(&e, 0.0, &[0.0, 0.0], &[false, false], &mut dy);
         assert_eq!(dy, [0.0, 0.0]);
     }
 
@@ -307,7 +340,7 @@ mod tests {
         let (m, e, p) = model(0);
         let h = 1e-7;
         let mut dy = [0.0; 2];
-        m.derivatives(&e, 0.0, &[h, 0.0], &mut dy);
+        m.derivatives(&e, 0.0, &[h, 0.0], &taut(&m, &e, &[h, 0.0]), &mut dy);
         let k = -dy[1] * p.i_a / h;
         assert!((k / p.equilibrium_stiffness() - 1.0).abs() < 1e-5, "K = {k}");
     }
@@ -339,7 +372,7 @@ mod tests {
         assert!((s.force[0] - 500.0).abs() < 1e-9 && (s.force[1] - 500.0).abs() < 1e-9);
         // ... and the masses feel only gravity: tensions cancel on a straight chain.
         let mut dy = vec![0.0; y.len()];
-        m.derivatives(&e, 0.0, &y, &mut dy);
+        m.derivatives(&e, 0.0, &y, &taut(&m, &e, &y), &mut dy);
         let o = m.layout().mass(1, 4);
         assert!(dy[o + 2].abs() < 1e-6 && (dy[o + 3] + p.g).abs() < 1e-6, "{:?}", &dy[o..o + 4]);
     }
@@ -358,12 +391,13 @@ mod tests {
         let mut y = m.initial_state(&e, 0.0);
         y[m.layout().pendulum()] = 0.05;
         let mut base = vec![0.0; y.len()];
-        m.derivatives(&e, 0.0, &y, &mut base);
+        let branches = taut(&m, &e, &y);
+        m.derivatives(&e, 0.0, &y, &branches, &mut base);
         for k in 0..y.len() {
             let mut yk = y.clone();
             yk[k] += 1e-6;
             let mut dy = vec![0.0; y.len()];
-            m.derivatives(&e, 0.0, &yk, &mut dy);
+            m.derivatives(&e, 0.0, &yk, &branches, &mut dy);
             for i in 0..y.len() {
                 if dy[i] != base[i] {
                     assert!(i.abs_diff(k) <= 7, "df_{i}/dy_{k} outside the band");

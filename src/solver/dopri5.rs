@@ -11,7 +11,8 @@
 //! handled by the error control: a step across a switch has a large error
 //! estimate and is retried with a smaller step.
 
-use super::{OdeSystem, SolverError, Stats, Tolerance};
+use super::events::{first_change, locate};
+use super::{OdeSystem, Outcome, SolverError, Stats, Tolerance};
 
 const C2: f64 = 1.0 / 5.0;
 const C3: f64 = 3.0 / 10.0;
@@ -45,6 +46,17 @@ const E5: f64 = -17253.0 / 339200.0;
 const E6: f64 = 22.0 / 525.0;
 const E7: f64 = -1.0 / 40.0;
 
+/// Dense output (Hairer's DOPRI5 `contd5`, 4th order): weights of the stages.
+const D1: f64 = -12715105075.0 / 11282082432.0;
+const D3: f64 = 87487479700.0 / 32700410799.0;
+const D4: f64 = -10690763975.0 / 1880347072.0;
+const D5: f64 = 701980252875.0 / 199316789632.0;
+const D6: f64 = -1453857185.0 / 822651844.0;
+const D7: f64 = 69997945.0 / 29380423.0;
+
+/// Resolution of a located switch, as a fraction of the step.
+const SWITCH_TOL: f64 = 1e-10;
+
 /// Safety factor and bounds of the step-size change per step.
 const SAFETY: f64 = 0.9;
 const FAC_MIN: f64 = 0.2;
@@ -65,6 +77,8 @@ pub struct Dopri5 {
     k: [Vec<f64>; 7],
     stage: Vec<f64>,
     y_new: Vec<f64>,
+    /// Switching functions at the start and the end of the step, and scratch.
+    g: [Vec<f64>; 3],
 }
 
 impl Dopri5 {
@@ -78,6 +92,7 @@ impl Dopri5 {
             k: std::array::from_fn(|_| vec![0.0; dim]),
             stage: vec![0.0; dim],
             y_new: vec![0.0; dim],
+            g: Default::default(),
         }
     }
 
@@ -94,7 +109,9 @@ impl Dopri5 {
     }
 
     /// Advances `y` from `*t` to exactly `t_end`, taking at most `max_steps`
-    /// attempted steps. On error `*t` and `y` hold the last accepted step.
+    /// attempted steps, or stops just past the first sign change of a
+    /// switching function ([`Outcome::Switched`]). On error `*t` and `y` hold
+    /// the last accepted step.
     pub fn integrate<S: OdeSystem>(
         &mut self,
         sys: &S,
@@ -102,17 +119,22 @@ impl Dopri5 {
         y: &mut [f64],
         t_end: f64,
         max_steps: u64,
-    ) -> Result<(), SolverError> {
+    ) -> Result<Outcome, SolverError> {
         if t_end <= *t {
-            return Ok(());
+            return Ok(Outcome::Reached);
         }
         // The right-hand side may have changed since the last call (inputs,
-        // parameters): evaluate k1 afresh instead of reusing the FSAL stage.
+        // parameters, branches): evaluate k1 afresh instead of reusing the FSAL stage.
         sys.rhs(*t, y, &mut self.k[0]);
         self.stats.rhs_evals += 1;
         if !self.k[0].iter().all(|v| v.is_finite()) {
             return Err(SolverError::NonFinite { t: *t });
         }
+        let switches = sys.switch_count();
+        if self.g[0].len() != switches {
+            self.g = std::array::from_fn(|_| vec![0.0; switches]); // once per system
+        }
+        sys.switches(*t, y, &mut self.g[0]);
         if self.h == 0.0 {
             self.h = self.initial_step(sys, *t, y, t_end - *t);
         }
@@ -130,9 +152,6 @@ impl Dopri5 {
             let err = self.try_step(sys, *t, y, h);
             if err <= 1.0 {
                 self.stats.accepted += 1;
-                *t = if last { t_end } else { *t + h };
-                y.copy_from_slice(&self.y_new);
-                self.k.swap(0, 6);
                 let fac = (err.powf(EXPO) / self.err_old.powf(BETA) / SAFETY)
                     .clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
                 let mut h_new = h / fac;
@@ -144,8 +163,23 @@ impl Dopri5 {
                 self.h = if last && h < self.h && h_new >= h { self.h.max(h_new) } else { h_new };
                 self.err_old = err.max(1e-4);
                 last_rejected = false;
+                let t_new = if last { t_end } else { *t + h };
+                sys.switches(t_new, &self.y_new, &mut self.g[1]);
+                if first_change(&self.g[0], &self.g[1]).is_some() {
+                    // The step integrated the old branches throughout: keep
+                    // it up to the switch, from the dense output.
+                    let theta = self.locate_switch(sys, *t, y, h);
+                    self.dense(y, h, theta);
+                    y.copy_from_slice(&self.stage);
+                    *t = if theta == 1.0 { t_new } else { *t + theta * h };
+                    return Ok(Outcome::Switched);
+                }
+                *t = t_new;
+                y.copy_from_slice(&self.y_new);
+                self.k.swap(0, 6);
+                self.g.swap(0, 1);
                 if last {
-                    return Ok(());
+                    return Ok(Outcome::Reached);
                 }
             } else {
                 self.stats.rejected += 1;
@@ -161,6 +195,37 @@ impl Dopri5 {
                 return Err(SolverError::StepTooSmall { t: *t, h: self.h });
             }
         }
+    }
+
+    /// The state at `t + θh` of the step just taken from `y` (to `y_new`,
+    /// stages in `k`), into `stage`:
+    /// `y(θ) = y + θ (Δ + (1 − θ) (B + θ (Δ − h k7 − B + (1 − θ) h Σ d_i k_i)))`
+    /// with `Δ = y_new − y`, `B = h k1 − Δ` (Hairer's `contd5`).
+    fn dense(&mut self, y: &[f64], h: f64, theta: f64) {
+        let n = y.len();
+        let [k1, _, k3, k4, k5, k6, k7] = self.k.each_ref().map(|k| &k[..n]);
+        let (out, y_new) = (&mut self.stage[..n], &self.y_new[..n]);
+        let th1 = 1.0 - theta;
+        for i in 0..n {
+            let delta = y_new[i] - y[i];
+            let b = h * k1[i] - delta;
+            let c = delta - h * k7[i] - b;
+            let d =
+                h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
+            out[i] = y[i] + theta * (delta + th1 * (b + theta * (c + th1 * d)));
+        }
+    }
+
+    /// Fraction θ of the step from `(t, y)` of size `h` just past the first
+    /// sign change between `g[0]` (start) and `g[1]` (end).
+    fn locate_switch<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64], h: f64) -> f64 {
+        let [g0, g1, mut scratch] = std::mem::take(&mut self.g);
+        let theta = locate(&g0, &g1, SWITCH_TOL, &mut scratch, |theta, g| {
+            self.dense(y, h, theta);
+            sys.switches(t + theta * h, &self.stage, g);
+        });
+        self.g = [g0, g1, scratch];
+        theta
     }
 
     /// One step of size `h` from `(t, y)` with `k[0] = f(t, y)`. Leaves the
@@ -281,7 +346,10 @@ mod tests {
         for tol in [1e-4, 1e-7, 1e-10] {
             let mut s = Dopri5::new(2, Tolerance::uniform(tol));
             let (mut t, mut y) = (0.0, vec![1.0, 0.0]);
-            s.integrate(&Oscillator, &mut t, &mut y, 10.0, 1_000_000).unwrap();
+            assert_eq!(
+                s.integrate(&Oscillator, &mut t, &mut y, 10.0, 1_000_000),
+                Ok(Outcome::Reached)
+            );
             assert_eq!(t, 10.0, "stops exactly at t_end");
             let err = (y[0] - 10f64.cos()).abs().max((y[1] + 10f64.sin()).abs());
             // Local error per step <= tol; over ~10 rad the global error stays
@@ -303,6 +371,52 @@ mod tests {
             y[0]
         };
         assert!((run(1) - run(1000)).abs() < 20.0 * tol);
+    }
+
+    #[test]
+    fn dense_output_has_local_order_five() {
+        let midpoint_error = |h: f64| {
+            let mut s = Dopri5::new(2, Tolerance::uniform(1.0));
+            let y = [1.0, 0.0];
+            Oscillator.rhs(0.0, &y, &mut s.k[0]);
+            s.try_step(&Oscillator, 0.0, &y, h);
+            s.dense(&y, h, 0.5);
+            (s.stage[0] - (0.5 * h).cos()).abs() + (s.stage[1] + (0.5 * h).sin()).abs()
+        };
+        let order = (midpoint_error(0.2) / midpoint_error(0.1)).log2();
+        assert!((order - 5.0).abs() < 0.3, "local order {order}");
+    }
+
+    /// Free fall `x'' = −1` while the branch `on` holds, switched off at `x = 0`.
+    struct Fall {
+        on: bool,
+    }
+    impl OdeSystem for Fall {
+        fn rhs(&self, _t: f64, y: &[f64], dy: &mut [f64]) {
+            dy[0] = y[1];
+            dy[1] = if self.on { -1.0 } else { 0.0 };
+        }
+        fn switch_count(&self) -> usize {
+            1
+        }
+        fn switches(&self, _t: f64, y: &[f64], g: &mut [f64]) {
+            g[0] = y[0];
+        }
+    }
+
+    #[test]
+    fn stops_just_past_a_switch_with_the_exact_state() {
+        let mut s = Dopri5::new(2, Tolerance::uniform(1e-6));
+        let (mut t, mut y) = (0.0, vec![1.0, 0.0]);
+        let r = s.integrate(&Fall { on: true }, &mut t, &mut y, 3.0, 10_000);
+        assert_eq!(r, Ok(Outcome::Switched));
+        // x = 1 − t²/2 reaches 0 at √2; the branch is polynomial, so the
+        // dense output is exact and only the location tolerance remains.
+        assert!(t >= 2f64.sqrt() && t - 2f64.sqrt() < 1e-9, "t = {t}");
+        assert!(y[0] <= 0.0 && y[0] > -1e-9 && (y[1] + t).abs() < 1e-9);
+        let r = s.integrate(&Fall { on: false }, &mut t, &mut y, 3.0, 10_000);
+        assert_eq!((r, t), (Ok(Outcome::Reached), 3.0));
+        assert!((y[0] + (3.0 - 2f64.sqrt()) * 2f64.sqrt()).abs() < 1e-8, "x(3) = {}", y[0]);
     }
 
     #[test]

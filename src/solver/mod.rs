@@ -7,8 +7,15 @@
 //! `shared/notes/integrator-study.md`: for this non-smooth, moderately stiff
 //! model an explicit embedded Runge–Kutta pair beats implicit and multistep
 //! codes by 3–4x at the paper's tolerance.
+//!
+//! The fibre law switches between slack and taut: the right-hand side jumps
+//! (the damping term of eq. 2). Stepping over a jump costs any method its
+//! order, and its error estimate does not see the loss. So the solvers
+//! integrate each branch as a smooth system and stop exactly where a
+//! switching function changes sign ([`events`]), located on the dense output.
 
 pub mod dopri5;
+pub mod events;
 
 pub use dopri5::Dopri5;
 
@@ -16,6 +23,28 @@ pub use dopri5::Dopri5;
 pub trait OdeSystem {
     /// Evaluates `dy = f(t, y)`.
     fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]);
+
+    /// Number of switching functions `g_i(t, y)`. A non-smooth system keeps
+    /// the branch of its right-hand side fixed while the solver steps
+    /// (discontinuity locking: each `g_i` changes the branch only when it
+    /// changes sign); the solver stops at the first sign change so the caller
+    /// can switch the branch there. 0 for a smooth system.
+    fn switch_count(&self) -> usize {
+        0
+    }
+
+    /// Evaluates the switching functions into `g` (length [`Self::switch_count`]).
+    fn switches(&self, _t: f64, _y: &[f64], _g: &mut [f64]) {}
+}
+
+/// How a call of `integrate` ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Outcome {
+    /// At the requested end time.
+    Reached,
+    /// Just past the first sign change of a switching function (before the
+    /// end time): the caller switches branches and integrates on.
+    Switched,
 }
 
 /// Error tolerances of the step-size control: a step is accepted when the
