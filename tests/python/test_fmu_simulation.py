@@ -105,13 +105,21 @@ def test_outputs_are_consistent_with_the_state(run):
 # agreement with the reference model, default case (x0 = 0.02 m, f = 5 Hz)
 
 
+#: [s] communication step of the convergence study: coarse, so that the
+#: solver's step control and not the 1 ms grid sets the step size (at 1 ms
+#: the massless model is resolved to ~1e-10 rad at every tolerance).
+CONVERGENCE_STEP = 0.1
+
+
 @pytest.fixture(scope="module")
 def errors_by_tolerance(run, ref_default, report):
-    """max |phi_FMU - phi_ref| over 0..2 s at the 1e-3 communication points,
-    for several tolerances passed to fmi2SetupExperiment."""
+    """max |phi_FMU - phi_ref| over 0..2 s at the CONVERGENCE_STEP
+    communication points, for several tolerances passed to fmi2SetupExperiment."""
+    stride = int(round(CONVERGENCE_STEP / STEP))
+    ref = {"t": ref_default["t"][::stride], "phi": ref_default["phi"][::stride]}
     errs = {}
     for tol in (1e-4, 1e-6, 1e-8, 1e-10):
-        errs[tol] = max_error_vs_reference(run(stop_time=T_CMP, step=STEP, tol=tol), ref_default)
+        errs[tol] = max_error_vs_reference(run(stop_time=T_CMP, step=CONVERGENCE_STEP, tol=tol), ref)
     report["default case: max |phi_FMU - phi_ref| over 0..2 s [rad] by tolerance"] = {
         f"{k:g}": v for k, v in errs.items()
     }
