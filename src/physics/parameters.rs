@@ -152,12 +152,18 @@ impl Parameters {
     /// - `T = 0`: only the stretched fibre acts on either side of φ = 0; the
     ///   system is piecewise linear with equal slopes, so linear with
     ///   `K = k_v (a d/l_eq)² − m g l/2`.
+    ///
+    /// This is the massless-fibre linearization. Point-mass fibres add their
+    /// inertia and sag under their weight; the sag tension keeps the
+    /// unloaded fibre partly taut, so their free vibration runs faster (steel
+    /// wire, 10 masses: 5.24 Hz at 1°, against 5.02 Hz for massless fibres).
     pub fn equilibrium_stiffness(&self) -> f64 {
         let lever = self.a * self.d / self.l_eq();
         let elastic = self.k_v * lever * lever;
         let gravity = self.m * self.g * self.l / 2.0;
-        if self.f_pre > 0.0 {
-            2.0 * (elastic - self.f_pre * lever * lever / self.l_eq()) - gravity
+        let tension = self.f_static();
+        if tension > 0.0 {
+            2.0 * (elastic - tension * lever * lever / self.l_eq()) - gravity
         } else {
             elastic - gravity
         }
@@ -195,6 +201,15 @@ mod tests {
         // The geometric stiffness of the tension cancels the elastic one near k_v*l_eq.
         let p = Parameters { f_pre: 0.995 * 8264.0 * 1.2f64.hypot(0.75), ..Parameters::default() };
         assert_eq!(p.f_natural(), 0.0);
+    }
+
+    #[test]
+    fn paper_convention_preload_is_n_plus_1_times_the_quoted_force() {
+        // 165 N quoted, 10 masses: 11 segments each shortened by 165/k_v.
+        let p = Parameters { f_pre_paper: 165.0, ..Parameters::default() };
+        assert!((p.f_static() - 1815.0).abs() < 1e-9);
+        let same = Parameters { f_pre: 1815.0, ..Parameters::default() };
+        assert_eq!((p.l_v0(), p.f_natural()), (same.l_v0(), same.f_natural()));
     }
 
     #[test]
