@@ -1,0 +1,87 @@
+//! The paper's preload statements (section 4, Fig. 4 and 5) under the two
+//! preload conventions, with the default point-mass model (10 masses, steel,
+//! x0 = 0.02 m, 10 s, tol 1e-4 as in the paper).
+//!
+//! `F_pre_paper` shortens each of the 11 segment springs by `F/k_v` (a static
+//! tension of 11 F); `F_pre` is a static tension of `F`. The upright position
+//! loses stability at a tension of about 11 600 N
+//! (`Parameters::equilibrium_stiffness`), so only the first convention can
+//! make the pendulum pass 90° at the quoted 661–1099 N.
+
+use fibre_pendulum::physics::excitation::Excitation;
+use fibre_pendulum::physics::parameters::Parameters;
+use fibre_pendulum::simulation::Simulation;
+use std::f64::consts::FRAC_PI_2;
+
+/// Largest |φ| over 10 s at excitation frequency `f` (stops once past 90°).
+fn peak(f_pre: f64, f_pre_paper: f64, f: f64) -> f64 {
+    let p = Parameters { f_pre, f_pre_paper, f, ..Parameters::default() };
+    let mut sim = Simulation::new(&p, Excitation { x0: p.x0, f, ..Default::default() }, 1e-4, 0.0);
+    let pend = 4 * p.n_masses;
+    let mut peak: f64 = 0.0;
+    for i in 1..=10_000 {
+        sim.advance(i as f64 * 1e-3).unwrap();
+        peak = peak.max(sim.state()[pend].abs());
+        if peak > FRAC_PI_2 {
+            break;
+        }
+    }
+    peak
+}
+
+fn flips(f_pre: f64, f_pre_paper: f64, f: f64) -> bool {
+    peak(f_pre, f_pre_paper, f) > FRAC_PI_2
+}
+
+#[test]
+fn quoted_1099_n_flips_the_pendulum_at_every_frequency() {
+    // Paper: "at 1 099 N ... greater than 90 degrees independently of
+    // excitation frequency (0.1 Hz to 200 Hz)": 11 x 1099 N = 12 089 N of
+    // tension, beyond the stability limit.
+    for f in [0.1, 2.0, 5.0, 40.0, 200.0] {
+        assert!(flips(0.0, 1099.0, f), "f = {f} Hz");
+    }
+    // A physical tension of 1099 N keeps it upright (peak 24.8 deg at 6.5 Hz).
+    for f in [0.5, 3.83, 6.5] {
+        assert!(!flips(1099.0, 0.0, f), "f = {f} Hz");
+    }
+}
+
+#[test]
+fn quoted_1033_n_flips_only_at_low_frequencies() {
+    // Paper: at 1 033 N beyond 90 degrees for 0.1-2.6 Hz. Measured on a
+    // 0.5 Hz grid: flips at 0.5-2.5 Hz, 66.6 deg at 2.5 ... 50 deg at 3 Hz.
+    for f in [0.5, 1.5, 2.5] {
+        assert!(flips(0.0, 1033.0, f), "f = {f} Hz");
+    }
+    for f in [3.0, 5.0] {
+        assert!(!flips(0.0, 1033.0, f), "f = {f} Hz");
+    }
+}
+
+#[test]
+fn quoted_661_n_flips_in_a_narrow_window_near_3_9_hz() {
+    // Paper: at 661 N the pendulum first passes 90 degrees at 3.83 Hz, not
+    // at 3.82 or 3.84 Hz (Fig. 5). The model has such a window, 0.09 Hz
+    // higher: on a 0.02 Hz grid over 3.70-4.30 Hz only 3.92 Hz flips (the
+    // neighbours peak at 44.7 and 80.9 deg).
+    let grid: Vec<f64> = (0..=30).map(|i| 3.70 + 0.02 * i as f64).collect();
+    let flipped: Vec<f64> = grid.iter().copied().filter(|&f| flips(0.0, 661.0, f)).collect();
+    assert!(!flipped.is_empty() && flipped.len() <= 3, "{flipped:?}");
+    assert!(flipped.iter().all(|f| (3.8..=4.0).contains(f)), "{flipped:?}");
+}
+
+#[test]
+fn quoted_165_n_moves_the_resonance_up_towards_7_hz() {
+    // Paper: at 165 N the extreme moves up to 7 Hz. With 11 x 165 N = 1815 N
+    // the linearized frequency is 6.57 Hz and the swept peak (0.2 Hz grid) is
+    // at 6.2 Hz; zero preload peaks at 5 Hz.
+    let grid = [4.6, 5.0, 5.4, 5.8, 6.0, 6.2, 6.4, 6.6, 7.0, 7.4];
+    let at = |f_pre_paper: f64| {
+        let peaks: Vec<f64> = grid.iter().map(|&f| peak(0.0, f_pre_paper, f)).collect();
+        grid[peaks.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).unwrap().0]
+    };
+    let (f0, f165) = (at(0.0), at(165.0));
+    assert!((4.6..=5.4).contains(&f0), "zero preload peaks at {f0} Hz");
+    assert!((6.0..=7.0).contains(&f165), "165 N peaks at {f165} Hz");
+}
