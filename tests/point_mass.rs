@@ -83,3 +83,50 @@ fn fibre_points_trace_the_fibre_length() {
         }
     }
 }
+
+/// Frequency of free vibration from `phi_start` (x0 = 0) over 4 s, from the
+/// upward zero crossings of ω.
+fn free_frequency(n_masses: usize, m_v: f64, phi_start: f64) -> f64 {
+    let p = Parameters { n_masses, m_v, phi_start, x0: 0.0, ..Parameters::default() };
+    let mut sim = Simulation::new(&p, Excitation { f: p.f, ..Default::default() }, 1e-7, 0.0);
+    let (pend, dt) = (4 * n_masses, 1e-3);
+    let (mut prev, mut crossings) = (0.0, Vec::new());
+    for i in 1..=4000 {
+        sim.advance(i as f64 * dt).unwrap();
+        let w = sim.state()[pend + 1];
+        if prev < 0.0 && w >= 0.0 {
+            crossings.push(sim.time() - dt * w / (w - prev));
+        }
+        prev = w;
+    }
+    (crossings.len() - 1) as f64 / (crossings[crossings.len() - 1] - crossings[0])
+}
+
+#[test]
+fn fibre_weight_stiffens_free_vibration_by_its_sag_tension() {
+    // Massless fibres at 1 deg: 5.02 Hz (f_natural 5.04 Hz less the
+    // one-sided fibre's softening). Point-mass fibres sag under their weight
+    // and stretch: the unloaded fibre keeps a small tension (a catenary
+    // estimate (k_v W^2 l/24)^(1/3) gives 2.5 N and 0.3 mm of stretch, 5e-4
+    // rad of swing, for the steel wire), so near upright both fibres act and
+    // the frequency rises towards the both-taut 7.1 Hz. Measured: carbon
+    // 5.15, steel 5.24, 0.178 kg 5.69 Hz. The effect is the sag's, so it
+    // grows with the weight and fades with the amplitude (steel at 5 deg:
+    // 5.07 Hz against 4.96 massless).
+    let deg = 1f64.to_radians();
+    let massless = free_frequency(0, 0.0, deg);
+    let by_mass: Vec<f64> =
+        [0.003846, 0.017783, 0.17783].map(|m| free_frequency(10, m, deg)).to_vec();
+    assert!(
+        massless < by_mass[0] && by_mass.windows(2).all(|w| w[0] < w[1]),
+        "{massless} {by_mass:?}"
+    );
+    let excess = |amplitude: f64| {
+        free_frequency(10, 0.017783, amplitude) / free_frequency(0, 0.0, amplitude) - 1.0
+    };
+    let (at1, at5) = (by_mass[1] / massless - 1.0, excess(5.0 * deg));
+    assert!(at5 < 0.7 * at1, "excess over massless: {at1} at 1 deg, {at5} at 5 deg");
+    // Below the sag stretch, not beyond the both-taut linearization (7.1 Hz).
+    let both_taut = Parameters { f_pre: 1.0, ..Parameters::default() }.f_natural();
+    assert!(by_mass[2] < both_taut, "{} vs {both_taut}", by_mass[2]);
+}
