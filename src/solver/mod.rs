@@ -14,15 +14,38 @@
 //! integrate each branch as a smooth system and stop exactly where a
 //! switching function changes sign ([`events`]), located on the dense output.
 
+pub mod banded;
 pub mod dopri5;
 pub mod events;
+pub mod rodas4;
 
+pub use banded::Banded;
 pub use dopri5::Dopri5;
+pub use rodas4::Rodas4;
 
 /// A first-order system `dy/dt = f(t, y)`.
 pub trait OdeSystem {
     /// Evaluates `dy = f(t, y)`.
     fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]);
+
+    /// The band `(kl, ku)` of `∂f/∂y`: `∂f_i/∂y_j = 0` unless
+    /// `j − ku <= i <= j + kl`. `None`: unknown (dense).
+    fn bandwidth(&self) -> Option<(usize, usize)> {
+        None
+    }
+
+    /// Writes `∂f/∂y` at `(t, y)` into `jac`, which is zero on entry and has
+    /// at least the band of [`Self::bandwidth`]. Returns `false` when the
+    /// system does not provide it (the solver then differentiates numerically).
+    fn jacobian(&self, _t: f64, _y: &[f64], _jac: &mut Banded) -> bool {
+        false
+    }
+
+    /// Writes `∂f/∂t` at `(t, y)` into `ft`. Returns `false` when the system
+    /// does not provide it (the solver then differentiates numerically).
+    fn time_derivative(&self, _t: f64, _y: &[f64], _ft: &mut [f64]) -> bool {
+        false
+    }
 
     /// Number of switching functions `g_i(t, y)`. A non-smooth system keeps
     /// the branch of its right-hand side fixed while the solver steps
