@@ -2,6 +2,7 @@
 
 pub mod excitation;
 pub mod fibre;
+pub mod jacobian;
 pub mod model;
 pub mod parameters;
 pub mod pendulum;

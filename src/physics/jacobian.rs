@@ -1,0 +1,514 @@
+//! The analytic Jacobian `∂f/∂y` and time derivative `∂f/∂t` of
+//! [`Model::derivatives`], for the stiff solver.
+//!
+//! Derivation (notation of [`super::model`]). Segment `j` joins node
+//! `p = j` to node `q = j + 1`; with `r = q − p`, `l = |r|`, `u = r/l`,
+//! `w = q̇ − ṗ` and `l̇ = u·w`, eq. 2 gives on the taut branch
+//! `T = k (l − l0) + b l̇`, and the segment pulls `p` with `F = T u` and `q`
+//! with `−F`. From `∂l/∂r = uᵀ`, `∂u/∂r = P/l` with `P = I − u uᵀ`, and
+//! `∂l̇/∂r = (P w)ᵀ/l`, `∂l̇/∂w = uᵀ`:
+//!
+//! ```text
+//! G_r = ∂F/∂r = k u uᵀ + (b/l) u (P w)ᵀ + (T/l) P        (dT/dl u uᵀ + (T/l)(I − u uᵀ), plus damping)
+//! G_w = ∂F/∂w = b u uᵀ
+//! ∂F/∂q = G_r,  ∂F/∂p = −G_r,  ∂F/∂q̇ = G_w,  ∂F/∂ṗ = −G_w
+//! ```
+//!
+//! The branches are those [`Model::derivatives`] holds fixed (`taut`, indexed
+//! as [`Model::switches`]): on the slack branch, and where `clamp` cuts a
+//! negative taut force to zero, `F = 0` and both blocks vanish.
+//!
+//! Rows: a mass `j` gets `(F_j − F_{j−1})/m_p`; the pendulum gets
+//! `I_A φ̈ = M(D, F_0^(1)) + M(D, F_0^(2)) + m g (l/2) sin φ` with the linear
+//! moment `M(a, F) = a_y F_x − a_x F_y` of [`super::pendulum`]. Node 0 is
+//! `D = d (sin φ, cos φ)`, `Ḋ = d ω (cos φ, −sin φ)`, so with
+//! `D' = ∂D/∂φ = d (cos φ, −sin φ)`: `∂Ḋ/∂φ = −ω D`, `∂Ḋ/∂ω = D'` and
+//!
+//! ```text
+//! ∂F_0/∂φ = −G_r D' + ω G_w D,   ∂F_0/∂ω = −G_w D'
+//! ∂(I_A φ̈)/∂φ = Σ_fibres [M(D', F_0) + M(D, ∂F_0/∂φ)] + m g (l/2) cos φ
+//! ```
+//!
+//! and `∂(I_A φ̈)/∂y_c = M(D, ∂F_0/∂y_c)` for the other columns. The rows
+//! `ẋ = v` are ones.
+//!
+//! Band: states run along the chains (fibre 1 masses n..1, `[φ, ω]`, fibre 2
+//! masses 1..n, each `[x, y, ẋ, ẏ]`). An acceleration row at offset `o + 2`,
+//! `o + 3` of a mass depends on its neighbours' blocks at `o ∓ 4`, i.e. on
+//! columns `o − 4 ..= o + 7`: `(kl, ku) = (7, 5)` for `n >= 2`; `(5, 4)` for
+//! `n = 1` (the pendulum rows see both masses); `(1, 1)` for `n = 0`.
+//!
+//! Time: only the anchor segments depend on `t` explicitly, through the anchor
+//! `q(t)`: `∂F_n/∂t = G_r q̇ + G_w q̈`, with the anchor acceleration `q̈` from
+//! a central difference of the anchor velocities of [`Excitation::anchors`].
+
+use super::excitation::Excitation;
+use super::fibre::{Element, FibreLaw, Vec2};
+use super::model::Model;
+use super::pendulum::{attachment, moment};
+use crate::solver::Banded;
+
+/// A 2×2 matrix, row-major.
+type Mat2 = [[f64; 2]; 2];
+
+/// Segment forces and their derivatives: `(T, ∂F/∂r, ∂F/∂w)` (row-major
+/// 2×2) on the branch `taut` ([`FibreLaw::branch_tension`]), `None` when the
+/// segment carries no force.
+#[inline]
+fn segment_blocks(law: &FibreLaw, e: &Element, w: Vec2, taut: bool) -> Option<(f64, Mat2, Mat2)> {
+    if !taut {
+        return None;
+    }
+    let tension = law.k * (e.length - law.rest) + law.b * e.rate;
+    if law.clamp && tension < 0.0 {
+        return None;
+    }
+    let u = e.unit;
+    let inv_l = 1.0 / e.length;
+    // P w = w − (u·w) u, with u·w = l̇.
+    let pw = [w[0] - e.rate * u[0], w[1] - e.rate * u[1]];
+    let mut gr = [[0.0; 2]; 2];
+    let mut gw = [[0.0; 2]; 2];
+    for a in 0..2 {
+        for c in 0..2 {
+            let uu = u[a] * u[c];
+            let p = if a == c { 1.0 } else { 0.0 } - uu;
+            gr[a][c] = law.k * uu + law.b * inv_l * u[a] * pw[c] + tension * inv_l * p;
+            gw[a][c] = law.b * uu;
+        }
+    }
+    Some((tension, gr, gw))
+}
+
+#[inline]
+fn mul(m: &Mat2, v: Vec2) -> Vec2 {
+    [m[0][0] * v[0] + m[0][1] * v[1], m[1][0] * v[0] + m[1][1] * v[1]]
+}
+
+impl Model {
+    /// `(kl, ku)` of [`Self::jacobian`] (see the module docs).
+    pub fn jacobian_bandwidth(&self) -> (usize, usize) {
+        match self.layout.n {
+            0 => (1, 1),
+            1 => (5, 4),
+            _ => (7, 5),
+        }
+    }
+
+    /// Adds `∂f/∂y` of [`Self::derivatives`] at `(t, y)` on the branches
+    /// `taut` to `jac`, which must be zero on entry (as
+    /// [`crate::solver::OdeSystem::jacobian`] provides) and have at least the
+    /// band [`Self::jacobian_bandwidth`].
+    pub fn jacobian(&self, exc: &Excitation, t: f64, y: &[f64], taut: &[bool], jac: &mut Banded) {
+        let (n, lay, inv_m) = (self.layout.n, self.layout, self.inv_mass);
+        let pend = lay.pendulum();
+        let (phi, omega) = (y[pend], y[pend + 1]);
+        let (d, dd) = attachment(self.p.d, phi, omega);
+        let (s, c) = phi.sin_cos();
+        let d_phi = [self.p.d * c, -self.p.d * s];
+        let inv_i = 1.0 / self.p.i_a;
+        jac.add(pend, pend + 1, 1.0);
+        jac.add(pend + 1, pend, self.p.m * self.p.g * 0.5 * self.p.l * c * inv_i);
+        for f in 0..2 {
+            for j in 1..=n {
+                let o = lay.mass(f, j);
+                jac.add(o, o + 2, 1.0);
+                jac.add(o + 1, o + 3, 1.0);
+            }
+        }
+        for (f, &anchor) in self.anchors(exc, t).iter().enumerate() {
+            let taut = &taut[f * (n + 1)..(f + 1) * (n + 1)];
+            // Segment ends: `None` is D for `from` and the anchor for `to`,
+            // else the offset of the mass.
+            let (mut from, mut from_mass) = ((d, dd), None);
+            for (j, &branch) in taut.iter().enumerate() {
+                let (to, to_mass) = if j < n {
+                    let o = lay.mass(f, j + 1);
+                    (([y[o], y[o + 1]], [y[o + 2], y[o + 3]]), Some(o))
+                } else {
+                    (anchor, None)
+                };
+                let e = Element::between(from.0, from.1, to.0, to.1);
+                let w = [to.1[0] - from.1[0], to.1[1] - from.1[1]];
+                if let Some((tension, gr, gw)) = segment_blocks(&self.segment, &e, w, branch) {
+                    // Columns the force depends on, with ∂F/∂y_col.
+                    let mut cols = [(0usize, [0.0; 2]); 8];
+                    let mut m = 0;
+                    match from_mass {
+                        None => {
+                            let dp = mul(&gr, d_phi);
+                            let dv = mul(&gw, d);
+                            cols[0] = (pend, [omega * dv[0] - dp[0], omega * dv[1] - dp[1]]);
+                            let dw = mul(&gw, d_phi);
+                            cols[1] = (pend + 1, [-dw[0], -dw[1]]);
+                            m = 2;
+                        }
+                        Some(o) => {
+                            for a in 0..2 {
+                                cols[m] = (o + a, [-gr[0][a], -gr[1][a]]);
+                                cols[m + 1] = (o + 2 + a, [-gw[0][a], -gw[1][a]]);
+                                m += 2;
+                            }
+                        }
+                    }
+                    if let Some(o) = to_mass {
+                        for a in 0..2 {
+                            cols[m] = (o + a, [gr[0][a], gr[1][a]]);
+                            cols[m + 1] = (o + 2 + a, [gw[0][a], gw[1][a]]);
+                            m += 2;
+                        }
+                    }
+                    let cols = &cols[..m];
+                    match from_mass {
+                        None => {
+                            let force = [tension * e.unit[0], tension * e.unit[1]];
+                            jac.add(pend + 1, pend, moment(d_phi, force) * inv_i);
+                            for &(col, df) in cols {
+                                jac.add(pend + 1, col, moment(d, df) * inv_i);
+                            }
+                        }
+                        Some(o) => {
+                            for &(col, df) in cols {
+                                jac.add(o + 2, col, df[0] * inv_m);
+                                jac.add(o + 3, col, df[1] * inv_m);
+                            }
+                        }
+                    }
+                    if let Some(o) = to_mass {
+                        for &(col, df) in cols {
+                            jac.add(o + 2, col, -df[0] * inv_m);
+                            jac.add(o + 3, col, -df[1] * inv_m);
+                        }
+                    }
+                }
+                (from, from_mass) = (to, to_mass);
+            }
+        }
+    }
+
+    /// Writes `∂f/∂t` of [`Self::derivatives`] at `(t, y)` on the branches
+    /// `taut` into `ft`: only the rows of the nodes next to the anchors are
+    /// non-zero.
+    pub fn time_derivative(
+        &self,
+        exc: &Excitation,
+        t: f64,
+        y: &[f64],
+        taut: &[bool],
+        ft: &mut [f64],
+    ) {
+        ft.fill(0.0);
+        let (n, lay) = (self.layout.n, self.layout);
+        let pend = lay.pendulum();
+        let d = attachment(self.p.d, y[pend], y[pend + 1]);
+        // Central difference of the anchor velocities: step ~1e-4 of a radian
+        // of the excitation, error ~1e-9 relative.
+        let dt = 1e-4 / (std::f64::consts::TAU * exc.f).max(1.0);
+        let (ahead, behind) = (self.anchors(exc, t + dt), self.anchors(exc, t - dt));
+        for (f, &anchor) in self.anchors(exc, t).iter().enumerate() {
+            let (from, row, scale) = if n == 0 {
+                (d, pend + 1, None)
+            } else {
+                let o = lay.mass(f, n);
+                (([y[o], y[o + 1]], [y[o + 2], y[o + 3]]), o + 2, Some(self.inv_mass))
+            };
+            let e = Element::between(from.0, from.1, anchor.0, anchor.1);
+            let w = [anchor.1[0] - from.1[0], anchor.1[1] - from.1[1]];
+            let branch = taut[f * (n + 1) + n];
+            let Some((_, gr, gw)) = segment_blocks(&self.segment, &e, w, branch) else {
+                continue;
+            };
+            let acc = [
+                (ahead[f].1[0] - behind[f].1[0]) / (2.0 * dt),
+                (ahead[f].1[1] - behind[f].1[1]) / (2.0 * dt),
+            ];
+            let (a, b) = (mul(&gr, anchor.1), mul(&gw, acc));
+            let df = [a[0] + b[0], a[1] + b[1]];
+            match scale {
+                None => ft[row] += moment(d.0, df) / self.p.i_a,
+                Some(inv_m) => {
+                    ft[row] += df[0] * inv_m;
+                    ft[row + 1] += df[1] * inv_m;
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::parameters::Parameters;
+    use crate::solver::{Dopri5, OdeSystem, Outcome, Rodas4, SolverError, Tolerance};
+
+    /// xorshift64*: reproducible pseudo-random numbers in [-1, 1).
+    struct Rng(u64);
+    impl Rng {
+        fn next(&mut self) -> f64 {
+            self.0 ^= self.0 >> 12;
+            self.0 ^= self.0 << 25;
+            self.0 ^= self.0 >> 27;
+            let r = self.0.wrapping_mul(0x2545_f491_4f6c_dd1d);
+            (r >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+        }
+    }
+
+    /// The model as an ODE on fixed branches, as the simulation's wrapper
+    /// forwards it.
+    struct Rhs<'a> {
+        model: &'a Model,
+        exc: &'a Excitation,
+        taut: &'a [bool],
+    }
+    impl OdeSystem for Rhs<'_> {
+        fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
+            self.model.derivatives(self.exc, t, y, self.taut, dy);
+        }
+        fn bandwidth(&self) -> Option<(usize, usize)> {
+            Some(self.model.jacobian_bandwidth())
+        }
+        fn jacobian(&self, t: f64, y: &[f64], jac: &mut Banded) -> bool {
+            self.model.jacobian(self.exc, t, y, self.taut, jac);
+            true
+        }
+        fn time_derivative(&self, t: f64, y: &[f64], ft: &mut [f64]) -> bool {
+            self.model.time_derivative(self.exc, t, y, self.taut, ft);
+            true
+        }
+        fn switch_count(&self) -> usize {
+            self.model.switch_count()
+        }
+        fn switches(&self, t: f64, y: &[f64], g: &mut [f64]) {
+            self.model.switches(self.exc, t, y, g);
+        }
+    }
+
+    /// The branches eq. 2 selects at `(t, y)`.
+    fn branches(m: &Model, exc: &Excitation, t: f64, y: &[f64]) -> Vec<bool> {
+        let (mut b, mut g) = (vec![false; m.switch_count()], vec![0.0; m.switch_count()]);
+        m.branches(exc, t, y, &mut b, &mut g);
+        b
+    }
+
+    /// Smallest distance of a clamped taut segment from zero force, relative
+    /// to `k l0` (infinite without clamping): the one non-smoothness left on
+    /// fixed branches.
+    fn clamp_margin(m: &Model, exc: &Excitation, t: f64, y: &[f64], taut: &[bool]) -> f64 {
+        let (law, n) = (m.segment, m.layout.n);
+        if !law.clamp {
+            return f64::INFINITY;
+        }
+        let pend = m.layout.pendulum();
+        let d = attachment(m.p.d, y[pend], y[pend + 1]);
+        let mut margin = f64::INFINITY;
+        for (f, &anchor) in m.anchors(exc, t).iter().enumerate() {
+            for j in 0..=n {
+                let (p, q) = (m.node(f, j, y, d, anchor), m.node(f, j + 1, y, d, anchor));
+                let e = Element::between(p.0, p.1, q.0, q.1);
+                if taut[f * (n + 1) + j] {
+                    let force = law.k * (e.length - law.rest) + law.b * e.rate;
+                    margin = margin.min(force.abs() / (law.k * law.rest));
+                }
+            }
+        }
+        margin
+    }
+
+    /// A random state near the straight chains, with random velocities.
+    fn random_state(m: &Model, exc: &Excitation, t: f64, rng: &mut Rng, spread: f64) -> Vec<f64> {
+        let mut y = m.initial_state(exc, t);
+        let pend = m.layout.pendulum();
+        y[pend] = 0.02 * rng.next();
+        y[pend + 1] = 0.5 * rng.next();
+        // Re-place the masses on the lines from the moved D, then perturb.
+        let (d, _) = attachment(m.p.d, y[pend], 0.0);
+        let n = m.layout.n;
+        for (f, (anchor, _)) in m.anchors(exc, t).iter().enumerate() {
+            for j in 1..=n {
+                let s = j as f64 / (n + 1) as f64;
+                let o = m.layout.mass(f, j);
+                let seg = m.segment.rest;
+                y[o] = d[0] + s * (anchor[0] - d[0]) + spread * seg * rng.next();
+                y[o + 1] = d[1] + s * (anchor[1] - d[1]) + spread * seg * rng.next();
+                y[o + 2] = 0.3 * rng.next();
+                y[o + 3] = 0.3 * rng.next();
+            }
+        }
+        y
+    }
+
+    /// Central differences of `derivatives` on fixed branches (dense, row-major).
+    fn fd_jacobian(m: &Model, exc: &Excitation, t: f64, y: &[f64], taut: &[bool]) -> Vec<Vec<f64>> {
+        let len = y.len();
+        let h = 1e-7;
+        let (mut plus, mut minus) = (vec![0.0; len], vec![0.0; len]);
+        let mut cols = vec![vec![0.0; len]; len];
+        for (k, col) in cols.iter_mut().enumerate() {
+            let mut yk = y.to_vec();
+            yk[k] = y[k] + h;
+            m.derivatives(exc, t, &yk, taut, &mut plus);
+            yk[k] = y[k] - h;
+            m.derivatives(exc, t, &yk, taut, &mut minus);
+            for i in 0..len {
+                col[i] = (plus[i] - minus[i]) / (2.0 * h);
+            }
+        }
+        (0..len).map(|i| (0..len).map(|k| cols[k][i]).collect()).collect()
+    }
+
+    /// Checks the analytic Jacobian against central differences on random
+    /// states, on the branches of the state or (`scramble`) random ones.
+    /// Returns the number of slack segments seen.
+    fn check_model(p: &Parameters, spread: f64, scramble: bool, seed: u64) -> usize {
+        let m = Model::new(p);
+        let exc = Excitation { x0: 0.02, f: 5.0, ..Default::default() };
+        let len = m.layout.len();
+        let mut rng = Rng(seed);
+        let (mut checked, mut slack) = (0, 0);
+        while checked < 5 {
+            let t = 0.05 + rng.next().abs();
+            let y = random_state(&m, &exc, t, &mut rng, spread);
+            let mut taut = branches(&m, &exc, t, &y);
+            if scramble {
+                taut.iter_mut().for_each(|b| *b = rng.next() > -0.5);
+            }
+            if clamp_margin(&m, &exc, t, &y, &taut) < 1e-4 {
+                continue;
+            }
+            checked += 1;
+            slack += taut.iter().filter(|b| !**b).count();
+            let mut jac = Banded::new(len, len - 1, len - 1);
+            m.jacobian(&exc, t, &y, &taut, &mut jac);
+            let fd = fd_jacobian(&m, &exc, t, &y, &taut);
+            for (i, row) in fd.iter().enumerate() {
+                let scale = row.iter().fold(1.0f64, |s, v| s.max(v.abs()));
+                for (k, &v) in row.iter().enumerate() {
+                    let a = jac.get(i, k);
+                    assert!(
+                        (a - v).abs() <= 1e-6 * scale,
+                        "n {} ({i}, {k}): analytic {a:e}, central difference {v:e}, row {scale:e}",
+                        p.n_masses
+                    );
+                }
+            }
+        }
+        slack
+    }
+
+    #[test]
+    fn matches_central_differences_on_taut_chains() {
+        // A preload keeps every segment of the straight chain stretched.
+        for n in [0, 1, 3, 10] {
+            let p = Parameters { n_masses: n, f_pre: 300.0, ..Parameters::default() };
+            assert_eq!(check_model(&p, 1e-3, false, 11 + n as u64), 0);
+        }
+    }
+
+    #[test]
+    fn matches_central_differences_with_slack_and_clamped_segments() {
+        // No preload and scattered masses: segments on both branches, and
+        // branches held against the state (as between solver switches).
+        for n in [0, 1, 3, 10] {
+            for (clamp, scramble) in [(false, false), (true, false), (false, true), (true, true)] {
+                let p = Parameters { n_masses: n, clamp_force: clamp, ..Parameters::default() };
+                let slack = check_model(&p, 2e-2, scramble, 5 + n as u64);
+                assert!(slack > 0, "n {n}: both branches are exercised");
+            }
+        }
+    }
+
+    #[test]
+    fn band_is_as_the_layout_implies() {
+        for (n, band) in [(0, (1, 1)), (1, (5, 4)), (2, (7, 5)), (3, (7, 5)), (10, (7, 5))] {
+            let p = Parameters { n_masses: n, f_pre: 300.0, ..Parameters::default() };
+            let m = Model::new(&p);
+            assert_eq!(m.jacobian_bandwidth(), band);
+            let exc = Excitation { x0: 0.02, f: 5.0, ..Default::default() };
+            let y = random_state(&m, &exc, 0.1, &mut Rng(99), 1e-3);
+            let taut = vec![true; m.switch_count()];
+            let len = y.len();
+            let mut full = Banded::new(len, len - 1, len - 1);
+            m.jacobian(&exc, 0.1, &y, &taut, &mut full);
+            let (mut kl, mut ku) = (0, 0);
+            for i in 0..len {
+                for j in 0..len {
+                    if full.get(i, j) != 0.0 {
+                        kl = kl.max(i.saturating_sub(j));
+                        ku = ku.max(j.saturating_sub(i));
+                    }
+                }
+            }
+            assert_eq!((kl, ku), band, "n = {n}: the band is tight");
+            // ... and it fits a Banded of exactly that band.
+            let mut tight = Banded::new(len, band.0, band.1);
+            m.jacobian(&exc, 0.1, &y, &taut, &mut tight);
+        }
+    }
+
+    #[test]
+    fn time_derivative_matches_central_differences() {
+        for n in [0, 1, 3, 10] {
+            let p = Parameters { n_masses: n, f_pre: 300.0, ..Parameters::default() };
+            let m = Model::new(&p);
+            let exc = Excitation { x0: 0.02, f: 5.0, ..Default::default() };
+            let t = 0.137;
+            let y = random_state(&m, &exc, t, &mut Rng(3 + n as u64), 1e-3);
+            let taut = branches(&m, &exc, t, &y);
+            let len = y.len();
+            let (mut ft, mut plus, mut minus) = (vec![1.0; len], vec![0.0; len], vec![0.0; len]);
+            m.time_derivative(&exc, t, &y, &taut, &mut ft);
+            let h = 1e-7;
+            m.derivatives(&exc, t + h, &y, &taut, &mut plus);
+            m.derivatives(&exc, t - h, &y, &taut, &mut minus);
+            let scale = ft.iter().fold(1.0f64, |s, v| s.max(v.abs()));
+            for i in 0..len {
+                let fd = (plus[i] - minus[i]) / (2.0 * h);
+                assert!((ft[i] - fd).abs() <= 1e-6 * scale, "n {n} row {i}: {} vs {fd}", ft[i]);
+            }
+            assert!(scale > 1.0, "the anchors drive the chain ends");
+        }
+    }
+
+    /// Integrates to `t_end` like the simulation: branches from the state
+    /// at every start and after every switch.
+    fn advance(
+        m: &Model,
+        exc: &Excitation,
+        t: &mut f64,
+        y: &mut [f64],
+        t_end: f64,
+        mut step: impl FnMut(&Rhs, &mut f64, &mut [f64]) -> Result<Outcome, SolverError>,
+    ) {
+        loop {
+            let taut = branches(m, exc, *t, y);
+            let sys = Rhs { model: m, exc, taut: &taut };
+            if step(&sys, t, y).unwrap() == Outcome::Reached {
+                assert_eq!(*t, t_end);
+                return;
+            }
+        }
+    }
+
+    #[test]
+    fn rodas4_with_the_analytic_jacobian_follows_dopri5() {
+        let p = Parameters { n_masses: 3, ..Parameters::default() };
+        let m = Model::new(&p);
+        let exc = Excitation { x0: 0.02, f: 5.0, ..Default::default() };
+        let y0 = m.initial_state(&exc, 0.0);
+        let pend = m.layout.pendulum();
+        let mut rodas = Rodas4::new(y0.len(), Tolerance::uniform(1e-7), m.jacobian_bandwidth());
+        let mut dopri = Dopri5::new(y0.len(), Tolerance::uniform(1e-9));
+        let (mut tr, mut yr, mut td, mut yd) = (0.0, y0.clone(), 0.0, y0);
+        for i in 1..=100 {
+            let t_end = i as f64 * 2e-3;
+            advance(&m, &exc, &mut tr, &mut yr, t_end, |s, t, y| {
+                rodas.integrate(s, t, y, t_end, 100_000)
+            });
+            advance(&m, &exc, &mut td, &mut yd, t_end, |s, t, y| {
+                dopri.integrate(s, t, y, t_end, 1_000_000)
+            });
+            assert!((yr[pend] - yd[pend]).abs() < 1e-6, "t {t_end}: {} vs {}", yr[pend], yd[pend]);
+        }
+        assert!(yr[pend].abs() > 1e-4, "the pendulum moved: {}", yr[pend]);
+    }
+}
