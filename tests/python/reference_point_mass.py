@@ -116,9 +116,7 @@ class Params:
     def start_values(self) -> dict[str, Any]:
         """The same case as FMU start values (for fmpy's ``start_values``);
         the inputs x and psi are not parameters and are left out."""
-        names = (
-            "l a d I_A m g k_v b_v m_v F_pre x0 f phi_start omega_start".split()
-        )
+        names = "l a d I_A m g k_v b_v m_v F_pre x0 f phi_start omega_start".split()
         values: dict[str, Any] = {name: getattr(self, name) for name in names}
         values["n_masses"] = self.n_masses
         return values
@@ -279,9 +277,7 @@ class PointMassModel:
         seg = self.segments(self.chain(t, y))
         stretch = np.maximum(seg.length - p.L0, 0.0)
         kinetic = 0.5 * p.I_A * omega**2 + 0.5 * p.m_point * np.sum(masses[..., 2:] ** 2)
-        gravity = p.m * p.g * 0.5 * p.l * math.cos(phi) + p.m_point * p.g * np.sum(
-            masses[..., 1]
-        )
+        gravity = p.m * p.g * 0.5 * p.l * math.cos(phi) + p.m_point * p.g * np.sum(masses[..., 1])
         return float(kinetic + gravity + 0.5 * p.k_s * np.sum(stretch**2))
 
 

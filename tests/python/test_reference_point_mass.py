@@ -16,7 +16,7 @@ import reference_point_mass as ref
 # A preload that keeps both fibres taut for the whole run (their tension stays
 # between ~330 N and ~450 N at f = 2 Hz): the massless model has no state of
 # its own for a slack fibre, so the n = 1 chain can only approach it there.
-TAUT = dict(F_pre=400.0, f=2.0)
+TAUT = {"F_pre": 400.0, "f": 2.0}
 
 
 def energy_drift(params: ref.Params, t_end: float, rtol: float) -> float:
@@ -105,9 +105,7 @@ def test_massless_tension_matches_scalar_formulas_of_the_paper(case):
         if np.abs(lengths - model.p.l_v0).min() < 1e-9:
             continue
         paper = ref.massless_tensions_paper(t, y[0], y[1], model.p)
-        np.testing.assert_allclose(
-            model.first_segment_tensions(t, y), paper, rtol=1e-12, atol=1e-9
-        )
+        np.testing.assert_allclose(model.first_segment_tensions(t, y), paper, rtol=1e-12, atol=1e-9)
 
 
 def numerical_bandwidth(n_masses: int) -> tuple[int, int]:
