@@ -95,6 +95,19 @@ impl Model {
         }
     }
 
+    /// The velocity state of position state `i` (`f_i = y_v`), `None` for
+    /// velocities: `[x, y] → [ẋ, ẏ]` of each mass, `φ → ω`.
+    pub fn velocity_of(&self, i: usize) -> Option<usize> {
+        let pend = self.layout.pendulum();
+        let block = match i.cmp(&pend) {
+            std::cmp::Ordering::Less => i % 4,
+            std::cmp::Ordering::Equal => return Some(pend + 1),
+            std::cmp::Ordering::Greater if i == pend + 1 => return None,
+            std::cmp::Ordering::Greater => (i - pend - 2) % 4,
+        };
+        (block < 2 && i < self.layout.len()).then_some(i + 2)
+    }
+
     /// Adds `∂f/∂y` of [`Self::derivatives`] at `(t, y)` on the branches
     /// `taut` to `jac`, which must be zero on entry (as
     /// [`crate::solver::OdeSystem::jacobian`] provides) and have at least the
@@ -169,15 +182,13 @@ impl Model {
                         }
                         Some(o) => {
                             for &(col, df) in cols {
-                                jac.add(o + 2, col, df[0] * inv_m);
-                                jac.add(o + 3, col, df[1] * inv_m);
+                                jac.add_pair(o + 2, col, [df[0] * inv_m, df[1] * inv_m]);
                             }
                         }
                     }
                     if let Some(o) = to_mass {
                         for &(col, df) in cols {
-                            jac.add(o + 2, col, -df[0] * inv_m);
-                            jac.add(o + 3, col, -df[1] * inv_m);
+                            jac.add_pair(o + 2, col, [-df[0] * inv_m, -df[1] * inv_m]);
                         }
                     }
                 }
@@ -274,6 +285,9 @@ mod tests {
         fn time_derivative(&self, t: f64, y: &[f64], ft: &mut [f64]) -> bool {
             self.model.time_derivative(self.exc, t, y, self.taut, ft);
             true
+        }
+        fn velocity_of(&self, i: usize) -> Option<usize> {
+            self.model.velocity_of(i)
         }
         fn switch_count(&self) -> usize {
             self.model.switch_count()
@@ -466,6 +480,24 @@ mod tests {
                 assert!((ft[i] - fd).abs() <= 1e-6 * scale, "n {n} row {i}: {} vs {fd}", ft[i]);
             }
             assert!(scale > 1.0, "the anchors drive the chain ends");
+        }
+    }
+
+    #[test]
+    fn velocity_of_names_the_states_whose_derivative_they_are() {
+        for n in [0, 1, 3] {
+            let p = Parameters { n_masses: n, ..Parameters::default() };
+            let m = Model::new(&p);
+            let exc = Excitation { x0: 0.02, f: 5.0, ..Default::default() };
+            let y = random_state(&m, &exc, 0.3, &mut Rng(8), 1e-2);
+            let mut dy = vec![0.0; y.len()];
+            m.derivatives(&exc, 0.3, &y, &branches(&m, &exc, 0.3, &y), &mut dy);
+            let positions: Vec<_> =
+                (0..y.len()).filter_map(|i| Some((i, m.velocity_of(i)?))).collect();
+            assert_eq!(positions.len(), y.len() / 2);
+            for (i, v) in positions {
+                assert_eq!(dy[i], y[v], "n {n}: state {i}");
+            }
         }
     }
 

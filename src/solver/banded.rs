@@ -92,6 +92,17 @@ impl Banded {
         self.data[k] += v;
     }
 
+    /// Adds `v[0]` to `(i, j)` and `v[1]` to `(i + 1, j)`, both in the band
+    /// (adjacent in storage: one check).
+    #[inline]
+    pub fn add_pair(&mut self, i: usize, j: usize, v: [f64; 2]) {
+        assert!(self.in_band(i, j) && self.in_band(i + 1, j), "({i}, {j}) outside the band");
+        let k = self.index(i, j);
+        let pair = &mut self.data[k..k + 2];
+        pair[0] += v[0];
+        pair[1] += v[1];
+    }
+
     /// `self = diag · I + scale · src`, with `src` of the same dimension and a
     /// band within this one's; clears the fill-in area for [`Self::lu_factor`].
     pub fn assign_shifted(&mut self, src: &Banded, scale: f64, diag: f64) {
@@ -215,6 +226,12 @@ impl Banded {
                 }
             }
         }
+        // Scale U's off-diagonal columns by 1/U_jj for the solve.
+        for j in 1..n {
+            let col = j * ld + kv;
+            let inv = self.inv_diag[j];
+            a[col - j.min(kv)..col].iter_mut().for_each(|u| *u *= inv);
+        }
         Ok(())
     }
 
@@ -225,13 +242,16 @@ impl Banded {
             (1, 2) => self.solve_with::<1, 2>(b, true),
             (2, 4) => self.solve_with::<2, 4>(b, true),
             (3, 6) => self.solve_with::<3, 6>(b, true),
+            (4, 8) => self.solve_with::<4, 8>(b, true),
             (5, 9) => self.solve_with::<5, 9>(b, true),
             (7, 12) => self.solve_with::<7, 12>(b, true),
             _ => self.solve_with::<1, 1>(b, false),
         }
     }
 
-    /// [`Self::solve`] with `kl = KL`, `kl + ku = KV` when `fixed`.
+    /// [`Self::solve`] with `kl = KL`, `kl + ku = KV` when `fixed`. U's
+    /// columns are pre-scaled by `1/U_jj` ([`Self::lu_factor`]), which takes
+    /// the division off the chain from one column to the next.
     #[inline(always)]
     fn solve_with<const KL: usize, const KV: usize>(&self, b: &mut [f64], fixed: bool) {
         let (n, kl, ld) = (self.n, self.kl, self.ld);
@@ -239,43 +259,178 @@ impl Banded {
         let a = &self.data[..];
         let b = &mut b[..n];
         // L: the interchanges and multipliers, column by column.
-        if kl > 0 {
-            for j in 0..n - 1 {
-                let km = kl.min(n - 1 - j);
-                let p = self.pivots[j];
-                b.swap(j, p);
-                let (bj, rest) = b[j..].split_first_mut().unwrap();
-                let col = j * ld + kv;
-                if fixed && km == KL {
-                    let x: &mut [f64; KL] = (&mut rest[..KL]).try_into().unwrap();
-                    let m: &[f64; KL] = a[col + 1..col + 1 + KL].try_into().unwrap();
-                    for r in 0..KL {
-                        x[r] -= m[r] * *bj;
-                    }
-                } else {
-                    for (x, m) in rest[..km].iter_mut().zip(&a[col + 1..=col + km]) {
-                        *x -= m * *bj;
-                    }
+        let l_columns = if kl > 0 { n - 1 } else { 0 };
+        for j in 0..l_columns {
+            let km = kl.min(n - 1 - j);
+            b.swap(j, self.pivots[j]);
+            let (bj, rest) = b[j..].split_first_mut().unwrap();
+            let col = j * ld + kv;
+            if fixed && km == KL {
+                let x: &mut [f64; KL] = (&mut rest[..KL]).try_into().unwrap();
+                let m: &[f64; KL] = a[col + 1..col + 1 + KL].try_into().unwrap();
+                for r in 0..KL {
+                    x[r] -= m[r] * *bj;
+                }
+            } else {
+                for (x, m) in rest[..km].iter_mut().zip(&a[col + 1..=col + km]) {
+                    *x -= m * *bj;
                 }
             }
         }
-        // U (bandwidth kl + ku): column-oriented back substitution.
+        // U: back substitution, column-oriented.
         for j in (0..n).rev() {
             let col = j * ld + kv;
-            let xj = b[j] * self.inv_diag[j];
-            b[j] = xj;
+            let bj = b[j];
+            b[j] = bj * self.inv_diag[j];
             if fixed && j >= KV {
                 let x: &mut [f64; KV] = (&mut b[j - KV..j]).try_into().unwrap();
                 let u: &[f64; KV] = a[col - KV..col].try_into().unwrap();
                 for r in 0..KV {
-                    x[r] -= u[r] * xj;
+                    x[r] -= u[r] * bj;
                 }
             } else {
                 let lo = j.saturating_sub(kv);
                 for (x, u) in b[lo..j].iter_mut().zip(&a[col - (j - lo)..col]) {
-                    *x -= u * xj;
+                    *x -= u * bj;
                 }
             }
+        }
+    }
+}
+
+/// Solves `(αI − J) x = b` when the system is a first-order form of a
+/// second-order one: states pair up as positions `q_a` and velocities `v_a`
+/// with `dq_a/dt = v_a`, so `J = [[0, I], [K, C]]` in `(q, v)` order. The
+/// positions are eliminated (Schur complement of the block `αI`):
+///
+/// ```text
+/// α dq − dv = b_q,  −K dq + (αI − C) dv = b_v
+/// ⇒ (α² I − α C − K) dv = α b_v + K b_q,  dq = (b_q + dv)/α
+/// ```
+///
+/// The reduced matrix has half the dimension and, for chains, less than half
+/// the band; its LU and solves cost a fraction of the full ones.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SecondOrder {
+    pos: Vec<usize>,
+    vel: Vec<usize>,
+    /// Lower band and row width `kl + ku + 1` of the reduced matrices.
+    kl: usize,
+    w: usize,
+    /// Gather lists: `(k index, jac index)` of `K_ab = J[v_a, q_b]`,
+    /// `(s index, jac index)` of `C_ab = J[v_a, v_b]`, `(s index, k index)`,
+    /// and the s indices of the diagonal.
+    k_from_jac: Vec<(usize, usize)>,
+    s_from_jac: Vec<(usize, usize)>,
+    s_from_k: Vec<(usize, usize)>,
+    s_diag: Vec<usize>,
+    /// `K` by diagonals: entry `(a, a − kl + t)` at `t · m + a`.
+    k: Vec<f64>,
+    /// `α² I − α C − K`, factorised.
+    s: Banded,
+    alpha: f64,
+    /// `b_q` with `kl` zeros before and `ku` after; the reduced right-hand side.
+    q: Vec<f64>,
+    r: Vec<f64>,
+}
+
+impl SecondOrder {
+    /// The solver for positions `pos[a]` with velocities `vel[a]` (together
+    /// all states) and Jacobians stored like `jac`. The reduced band is the
+    /// widest one the band of `jac` allows. Allocates here only.
+    pub fn new(pos: Vec<usize>, vel: Vec<usize>, jac: &Banded) -> Self {
+        let m = pos.len();
+        assert!(vel.len() == m && 2 * m == jac.n, "every state is a position or its velocity");
+        let (mut kl, mut ku) = (0, 0);
+        for a in 0..m {
+            for b in 0..m {
+                if jac.in_band(vel[a], pos[b]) || jac.in_band(vel[a], vel[b]) {
+                    kl = kl.max(a.saturating_sub(b));
+                    ku = ku.max(b.saturating_sub(a));
+                }
+            }
+        }
+        let s = Banded::new(m, kl, ku);
+        let w = kl + ku + 1;
+        let (mut k_from_jac, mut s_from_jac, mut s_from_k) = (Vec::new(), Vec::new(), Vec::new());
+        for a in 0..m {
+            for t in 0..w {
+                let Some(b) = (a + t).checked_sub(kl).filter(|&b| b < m) else { continue };
+                let (at, si) = (t * m + a, s.index(a, b));
+                if jac.in_band(vel[a], pos[b]) {
+                    k_from_jac.push((at, jac.index(vel[a], pos[b])));
+                    s_from_k.push((si, at));
+                }
+                if jac.in_band(vel[a], vel[b]) {
+                    s_from_jac.push((si, jac.index(vel[a], vel[b])));
+                }
+            }
+        }
+        let s_diag = (0..m).map(|a| s.index(a, a)).collect();
+        Self {
+            pos,
+            vel,
+            kl,
+            w,
+            k_from_jac,
+            s_from_jac,
+            s_from_k,
+            s_diag,
+            k: vec![0.0; m * w],
+            s,
+            alpha: 0.0,
+            q: vec![0.0; m + w],
+            r: vec![0.0; m],
+        }
+    }
+
+    /// `(kl, ku)` of the reduced matrix.
+    pub fn bandwidth(&self) -> (usize, usize) {
+        self.s.bandwidth()
+    }
+
+    /// Forms and factorises the reduced matrix of `αI − jac` (`α > 0`).
+    pub fn factor(&mut self, jac: &Banded, alpha: f64) -> Result<(), Singular> {
+        self.alpha = alpha;
+        let (s, k, j) = (&mut self.s.data, &mut self.k, &jac.data);
+        for &(at, ji) in &self.k_from_jac {
+            k[at] = j[ji];
+        }
+        s.fill(0.0);
+        for &(si, ji) in &self.s_from_jac {
+            s[si] = -alpha * j[ji];
+        }
+        for &(si, at) in &self.s_from_k {
+            s[si] -= k[at];
+        }
+        for &si in &self.s_diag {
+            s[si] += alpha * alpha;
+        }
+        self.s.lu_factor()
+    }
+
+    /// Solves `(αI − J) x = b` in place with the factors of [`Self::factor`].
+    pub fn solve(&mut self, b: &mut [f64]) {
+        let (m, w, kl, alpha) = (self.pos.len(), self.w, self.kl, self.alpha);
+        for (q, &p) in self.q[kl..kl + m].iter_mut().zip(&self.pos) {
+            *q = b[p];
+        }
+        for (r, &v) in self.r.iter_mut().zip(&self.vel) {
+            *r = alpha * b[v];
+        }
+        // K b_q diagonal by diagonal: independent rows, no long sum chains.
+        for t in 0..w {
+            let (k, q) = (&self.k[t * m..(t + 1) * m], &self.q[t..t + m]);
+            for ((r, k), q) in self.r.iter_mut().zip(k).zip(q) {
+                *r += k * q;
+            }
+        }
+        self.s.solve(&mut self.r);
+        let inv = 1.0 / alpha;
+        for a in 0..m {
+            let dv = self.r[a];
+            b[self.pos[a]] = (b[self.pos[a]] + dv) * inv;
+            b[self.vel[a]] = dv;
         }
     }
 }
@@ -414,6 +569,65 @@ mod tests {
             for c in 0..12 {
                 let want = if r == c { 5.0 } else { 0.0 } - j.get(r, c);
                 assert_eq!(e.get(r, c), want);
+            }
+        }
+    }
+
+    /// A random Jacobian of a second-order system: position rows select
+    /// their velocity, velocity rows are random within the band.
+    fn second_order_jacobian(
+        rng: &mut Rng,
+        pairs: &[(usize, usize)],
+        kl: usize,
+        ku: usize,
+    ) -> Banded {
+        let n = 2 * pairs.len();
+        let mut j = Banded::new(n, kl, ku);
+        for &(q, v) in pairs {
+            j.set(q, v, 1.0);
+            for c in v.saturating_sub(kl)..=(v + ku).min(n - 1) {
+                j.set(v, c, 1e3 * rng.next());
+            }
+        }
+        j
+    }
+
+    #[test]
+    fn second_order_reduction_matches_the_full_solve() {
+        let mut rng = Rng(42);
+        // The model's layout: blocks [x, y, ẋ, ẏ], a [φ, ω] pair in the middle.
+        let mut chain = Vec::new();
+        for m in 0..5 {
+            chain.extend([(4 * m, 4 * m + 2), (4 * m + 1, 4 * m + 3)]);
+        }
+        chain.push((20, 21));
+        for m in 0..5 {
+            chain.extend([(22 + 4 * m, 24 + 4 * m), (23 + 4 * m, 25 + 4 * m)]);
+        }
+        let interleaved: Vec<_> = (0..15).map(|a| (2 * a, 2 * a + 1)).collect();
+        for (pairs, kl, ku) in [(chain, 7, 5), (interleaved, 3, 3)] {
+            let jac = second_order_jacobian(&mut rng, &pairs, kl, ku);
+            let n = jac.dim();
+            let (pos, vel) = pairs.iter().copied().unzip();
+            let mut so = SecondOrder::new(pos, vel, &jac);
+            for alpha in [1e-2, 1.0, 4e4] {
+                let mut full = Banded::new(n, kl, ku);
+                full.assign_shifted(&jac, -1.0, alpha);
+                full.lu_factor().unwrap();
+                so.factor(&jac, alpha).unwrap();
+                let b: Vec<f64> = (0..n).map(|_| rng.next()).collect();
+                let (mut x, mut y) = (b.clone(), b.clone());
+                full.solve(&mut x);
+                so.solve(&mut y);
+                let scale = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                for i in 0..n {
+                    assert!(
+                        (x[i] - y[i]).abs() < 1e-9 * scale,
+                        "α {alpha}: x[{i}] {} vs {}",
+                        x[i],
+                        y[i]
+                    );
+                }
             }
         }
     }

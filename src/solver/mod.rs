@@ -19,7 +19,7 @@ pub mod dopri5;
 pub mod events;
 pub mod rodas4;
 
-pub use banded::Banded;
+pub use banded::{Banded, SecondOrder};
 pub use dopri5::Dopri5;
 pub use rodas4::Rodas4;
 
@@ -45,6 +45,14 @@ pub trait OdeSystem {
     /// does not provide it (the solver then differentiates numerically).
     fn time_derivative(&self, _t: f64, _y: &[f64], _ft: &mut [f64]) -> bool {
         false
+    }
+
+    /// For a first-order form of a second-order system: `Some(v)` when
+    /// `f_i(t, y) = y_v` identically (state `i` a position, `v` its
+    /// velocity). When every state is a position or the velocity of one, an
+    /// implicit solver eliminates the positions from its linear systems.
+    fn velocity_of(&self, _i: usize) -> Option<usize> {
+        None
     }
 
     /// Number of switching functions `g_i(t, y)`. A non-smooth system keeps

@@ -31,10 +31,15 @@
 //! (same point) and only refactorises. The Jacobian is not reused across
 //! accepted steps: RODAS is not a W-method, its order needs the exact `J`.
 //!
+//! A second-order system that names its position/velocity pairs
+//! ([`OdeSystem::velocity_of`]) gets its stage matrices reduced to the
+//! velocities ([`SecondOrder`]): for the fibre chains half the dimension and
+//! a (4, 4) instead of a (7, 12) band, 3.5x cheaper LU, 1.6x cheaper solves.
+//!
 //! Switching functions are handled as by [`super::Dopri5`]: the step that
 //! changes a sign is cut at the root, located on the dense output.
 
-use super::banded::Banded;
+use super::banded::{Banded, SecondOrder};
 use super::events::{first_change, locate};
 use super::{OdeSystem, Outcome, SolverError, Stats, Tolerance};
 
@@ -122,6 +127,10 @@ pub struct Rodas4 {
     delta: Vec<f64>,
     /// Switching functions at the start and the end of the step, and scratch.
     g: [Vec<f64>; 3],
+    /// The reduced linear solver of a second-order system
+    /// ([`OdeSystem::velocity_of`]), read on the first call.
+    second: Option<SecondOrder>,
+    structure_read: bool,
 }
 
 impl Rodas4 {
@@ -149,6 +158,8 @@ impl Rodas4 {
             work: v(),
             delta: v(),
             g: Default::default(),
+            second: None,
+            structure_read: false,
         }
     }
 
@@ -202,6 +213,9 @@ impl Rodas4 {
                 (kl, ku),
                 (skl, sku)
             );
+        }
+        if !self.structure_read {
+            self.read_structure(sys, y.len());
         }
         // The right-hand side may have changed since the last call (inputs,
         // parameters, branches): evaluate everything at the start point afresh.
@@ -295,6 +309,31 @@ impl Rodas4 {
         }
     }
 
+    /// Uses the second-order reduction when every state is a position or
+    /// the velocity of exactly one ([`OdeSystem::velocity_of`]).
+    fn read_structure<S: OdeSystem>(&mut self, sys: &S, n: usize) {
+        self.structure_read = true;
+        self.second = None;
+        // The reduced band is found in O(n²), once.
+        if n > 8192 {
+            return;
+        }
+        let (mut pos, mut vel, mut is_vel) = (Vec::new(), Vec::new(), vec![false; n]);
+        for i in 0..n {
+            if let Some(v) = sys.velocity_of(i) {
+                if v >= n || v == i || is_vel[v] {
+                    return;
+                }
+                is_vel[v] = true;
+                pos.push(i);
+                vel.push(v);
+            }
+        }
+        if 2 * pos.len() == n && pos.iter().all(|&p| !is_vel[p]) {
+            self.second = Some(SecondOrder::new(pos, vel, &self.jac));
+        }
+    }
+
     /// With `f0 = f(t, y)`: the Jacobian and `∂f/∂t` at `(t, y)`, from the
     /// system if it provides them, else by finite differences.
     fn prepare<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64]) {
@@ -352,15 +391,27 @@ impl Rodas4 {
     /// point. Leaves `y_1` in `stage` and returns the scaled RMS error
     /// estimate (infinite when not finite or when `I/(hγ) − J` is singular).
     fn try_step<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64], h: f64) -> f64 {
-        self.lu.assign_shifted(&self.jac, -1.0, 1.0 / (h * GAMMA));
+        let alpha = 1.0 / (h * GAMMA);
         self.factorisations += 1;
-        if self.lu.lu_factor().is_err() {
+        let factored = match &mut self.second {
+            Some(reduced) => reduced.factor(&self.jac, alpha),
+            None => {
+                self.lu.assign_shifted(&self.jac, -1.0, alpha);
+                self.lu.lu_factor()
+            }
+        };
+        if factored.is_err() {
             return f64::INFINITY;
         }
         let n = y.len();
         let [k1, k2, k3, k4, k5, k6] = &mut self.k;
-        let (s, w, f0, ft, lu) =
-            (&mut self.stage[..n], &mut self.work[..n], &self.f0[..n], &self.ft[..n], &self.lu);
+        let (s, w, f0, ft) =
+            (&mut self.stage[..n], &mut self.work[..n], &self.f0[..n], &self.ft[..n]);
+        let (full, second) = (&self.lu, &mut self.second);
+        let mut solve = |b: &mut [f64]| match second {
+            Some(reduced) => reduced.solve(b),
+            None => full.solve(b),
+        };
         let (k1, k2, k3, k4, k5, k6) =
             (&mut k1[..n], &mut k2[..n], &mut k3[..n], &mut k4[..n], &mut k5[..n], &mut k6[..n]);
         let hi = 1.0 / h;
@@ -368,7 +419,7 @@ impl Rodas4 {
         for i in 0..n {
             k1[i] = f0[i] + h * D1 * ft[i];
         }
-        lu.solve(k1);
+        solve(k1);
         // Stage 2.
         for i in 0..n {
             s[i] = y[i] + A21 * k1[i];
@@ -377,7 +428,7 @@ impl Rodas4 {
         for i in 0..n {
             k2[i] = w[i] + hi * C21 * k1[i] + h * D2 * ft[i];
         }
-        lu.solve(k2);
+        solve(k2);
         // Stage 3.
         for i in 0..n {
             s[i] = y[i] + A31 * k1[i] + A32 * k2[i];
@@ -386,7 +437,7 @@ impl Rodas4 {
         for i in 0..n {
             k3[i] = w[i] + hi * (C31 * k1[i] + C32 * k2[i]) + h * D3 * ft[i];
         }
-        lu.solve(k3);
+        solve(k3);
         // Stage 4.
         for i in 0..n {
             s[i] = y[i] + A41 * k1[i] + A42 * k2[i] + A43 * k3[i];
@@ -395,7 +446,7 @@ impl Rodas4 {
         for i in 0..n {
             k4[i] = w[i] + hi * (C41 * k1[i] + C42 * k2[i] + C43 * k3[i]) + h * D4 * ft[i];
         }
-        lu.solve(k4);
+        solve(k4);
         // Stage 5 (c_5 = 1, d_5 = 0).
         for i in 0..n {
             s[i] = y[i] + A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i];
@@ -404,7 +455,7 @@ impl Rodas4 {
         for i in 0..n {
             k5[i] = w[i] + hi * (C51 * k1[i] + C52 * k2[i] + C53 * k3[i] + C54 * k4[i]);
         }
-        lu.solve(k5);
+        solve(k5);
         // Stage 6: its argument is the embedded solution.
         for i in 0..n {
             s[i] += k5[i];
@@ -414,7 +465,7 @@ impl Rodas4 {
             k6[i] =
                 w[i] + hi * (C61 * k1[i] + C62 * k2[i] + C63 * k3[i] + C64 * k4[i] + C65 * k5[i]);
         }
-        lu.solve(k6);
+        solve(k6);
         self.stats.rhs_evals += 5;
         let mut sum = 0.0;
         for i in 0..n {
@@ -728,6 +779,54 @@ mod tests {
         let r = s.integrate(&Fall { on: false }, &mut t, &mut y, 3.0, 10_000);
         assert_eq!((r, t), (Ok(Outcome::Reached), 3.0));
         assert!((y[0] + (3.0 - 2f64.sqrt()) * 2f64.sqrt()).abs() < 1e-8, "x(3) = {}", y[0]);
+    }
+
+    /// A stiff damped spring chain `ẍ_i = κ Δx_i + c Δẋ_i − x_i³ + sin(t + i)`
+    /// as `[x_0, v_0, x_1, v_1, ..]`, declaring its second-order structure
+    /// when `second`.
+    struct Springs {
+        second: bool,
+    }
+    impl OdeSystem for Springs {
+        fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
+            let m = y.len() / 2;
+            let at = |i: isize, k: usize| {
+                if i < 0 || i as usize >= m {
+                    0.0
+                } else {
+                    y[2 * i as usize + k]
+                }
+            };
+            for i in 0..m {
+                let j = i as isize;
+                let lap = |k| at(j - 1, k) - 2.0 * at(j, k) + at(j + 1, k);
+                dy[2 * i] = y[2 * i + 1];
+                dy[2 * i + 1] =
+                    1e6 * lap(0) + 1e2 * lap(1) - y[2 * i].powi(3) + (t + i as f64).sin();
+            }
+        }
+        fn bandwidth(&self) -> Option<(usize, usize)> {
+            Some((3, 2))
+        }
+        fn velocity_of(&self, i: usize) -> Option<usize> {
+            (self.second && i % 2 == 0).then_some(i + 1)
+        }
+    }
+
+    #[test]
+    fn second_order_reduction_gives_the_same_steps() {
+        let n = 30;
+        let run = |second: bool| {
+            let mut s = Rodas4::new(n, Tolerance::uniform(1e-6), (3, 2));
+            let (mut t, mut y) = (0.0, vec![0.0; n]);
+            s.integrate(&Springs { second }, &mut t, &mut y, 1.0, 100_000).unwrap();
+            (y, s.stats(), s.second.as_ref().map(|r| r.bandwidth()))
+        };
+        let ((reduced, st_r, band), (full, st_f, none)) = (run(true), run(false));
+        assert_eq!((band, none), (Some((1, 1)), None), "the pairs' chain is tridiagonal");
+        let diff = reduced.iter().zip(&full).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        assert!(diff < 1e-9, "{diff:e}");
+        assert_eq!(st_r.accepted, st_f.accepted);
     }
 
     #[test]
