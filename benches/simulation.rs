@@ -72,8 +72,12 @@ fn experiment(n_masses: Fmi2Integer) -> f64 {
 
 fn default_experiment(c: &mut Criterion) {
     let mut group = c.benchmark_group("default_experiment_10s_1ms");
-    // One iteration takes milliseconds (massless) to seconds (point masses):
-    // flat sampling, the fewest samples criterion accepts, no long warm-up.
+    // One iteration takes milliseconds (massless) to half a minute (40
+    // masses): flat sampling, the fewest samples criterion accepts (10), no
+    // long warm-up. For n_masses = 40 one iteration per sample already
+    // exceeds the 30 s target, so criterion warns "Unable to complete 10
+    // samples" and runs exactly 10 iterations (a larger target would make it
+    // run 2 per sample): the warning is expected.
     group.sampling_mode(SamplingMode::Flat);
     group.sample_size(10);
     group.warm_up_time(Duration::from_millis(500));
