@@ -38,7 +38,15 @@ unsafe fn with_instance(
         instance.logger.log(Status::Error, Category::StatusError, &message);
         return Status::Error.code();
     }
-    match catch_unwind(AssertUnwindSafe(|| body(instance))) {
+    match catch_unwind(AssertUnwindSafe(|| {
+        #[cfg(feature = "fault-injection")]
+        if !instance.fault_injected {
+            instance.fault_injected = true;
+            super::fault_injection::maybe_panic(instance.logger.instance_name(), call.name());
+            instance.fault_injected = false;
+        }
+        body(instance)
+    })) {
         Ok(Ok(status)) => status.code(),
         Ok(Err(FmiError { status, message })) => {
             let text = format!("{}: {message}", call.name());
@@ -171,13 +179,17 @@ pub unsafe extern "C" fn fmi2Instantiate(
         if name.as_deref().is_none_or(str::is_empty) {
             return fail("instanceName is NULL or empty; pass a non-empty name".into());
         }
+        #[cfg(feature = "fault-injection")]
+        super::fault_injection::maybe_panic(logger.instance_name(), "fmi2Instantiate");
         match guid.as_deref() {
             Some(g) if g == GUID => {}
             g => {
+                // Abuse-test fix: the message showed Rust's `Some("...")` / `None`.
+                let g = g.map_or("NULL".into(), |g| format!("\"{g}\""));
                 return fail(format!(
-                    "fmuGUID {g:?} does not match this binary's GUID \"{GUID}\": the \
+                    "fmuGUID {g} does not match this binary's GUID \"{GUID}\": the \
                      modelDescription.xml and the binary come from different builds"
-                ))
+                ));
             }
         }
         match fmu_type {
@@ -206,7 +218,21 @@ pub unsafe extern "C" fn fmi2Instantiate(
     });
     match result {
         Ok(Some(instance)) => Box::into_raw(instance).cast(),
-        _ => std::ptr::null_mut(),
+        Ok(None) => std::ptr::null_mut(),
+        // Abuse-test fix: a panic returned NULL without a message, and masters
+        // often crash on a NULL they were not told about. Log, then return NULL.
+        Err(_) => {
+            // SAFETY: as above, NULL or NUL-terminated by the FMI contract.
+            let name = unsafe { string_arg(instance_name) }.unwrap_or_default();
+            let env = functions.component_environment;
+            Logger::new(functions.logger, env, &name, false).log(
+                Status::Error,
+                Category::StatusError,
+                "fmi2Instantiate: internal error; no instance was created. Please report \
+                 this as a bug.",
+            );
+            std::ptr::null_mut()
+        }
     }
 }
 
@@ -431,11 +457,9 @@ pub unsafe extern "C" fn fmi2GetString(
     _value: *mut Fmi2String,
 ) -> Fmi2Status {
     // SAFETY: `vr` holds `nvr` references by the FMI contract.
-    let first = unsafe { slice(vr, nvr, "vr") }.ok().and_then(|v| v.first().copied());
+    let vrs = unsafe { slice(vr, nvr, "vr") };
     // SAFETY: `c` is a live instance by the FMI contract.
-    unsafe {
-        with_instance_ok(c, Call::GetString, || format!("nvr = {nvr}"), |_| no_strings(first))
-    }
+    unsafe { with_instance_ok(c, Call::GetString, || format!("nvr = {nvr}"), |_| no_strings(vrs)) }
 }
 
 /// # Safety
@@ -495,16 +519,16 @@ pub unsafe extern "C" fn fmi2SetString(
     _value: *const Fmi2String,
 ) -> Fmi2Status {
     // SAFETY: `vr` holds `nvr` references by the FMI contract.
-    let first = unsafe { slice(vr, nvr, "vr") }.ok().and_then(|v| v.first().copied());
+    let vrs = unsafe { slice(vr, nvr, "vr") };
     // SAFETY: `c` is a live instance by the FMI contract.
-    unsafe {
-        with_instance_ok(c, Call::SetString, || format!("nvr = {nvr}"), |_| no_strings(first))
-    }
+    unsafe { with_instance_ok(c, Call::SetString, || format!("nvr = {nvr}"), |_| no_strings(vrs)) }
 }
 
 /// This FMU has no String variables: any value reference is unknown.
-fn no_strings(first: Option<Fmi2ValueReference>) -> FmiResult {
-    match first {
+/// Abuse-test fix: a NULL `vr` with `nvr > 0` returned fmi2OK; it is an error
+/// as for the other types.
+fn no_strings(vrs: FmiResult<&[Fmi2ValueReference]>) -> FmiResult {
+    match vrs?.first() {
         None => Ok(()),
         Some(r) => Err(FmiError::error(format!(
             "value reference {r} is not a String variable: this FMU has none"

@@ -47,6 +47,22 @@ impl Default for Experiment {
 /// FMU's time (accumulated floating-point rounding of the master's clock).
 const TIME_SLACK: f64 = 1e-9;
 
+/// A number as messages show it: plain, or in exponent notation when very
+/// large or small (abuse-test fix: `{}` printed 1e300 with 301 digits and
+/// 5e-324 with 324 decimals).
+struct Num(f64);
+
+impl std::fmt::Display for Num {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let x = self.0;
+        if x == 0.0 || !x.is_finite() || (1e-5..1e16).contains(&x.abs()) {
+            write!(f, "{x}")
+        } else {
+            write!(f, "{x:e}")
+        }
+    }
+}
+
 /// An FMU instance.
 #[derive(Debug)]
 pub struct Instance {
@@ -59,6 +75,10 @@ pub struct Instance {
     /// simulation was last built from the values.
     stale: bool,
     terminated: bool,
+    /// Test-only (feature `fault-injection`): a fault was injected already;
+    /// faults are injected once per instance, so `fmi2Reset` can recover it.
+    #[cfg(feature = "fault-injection")]
+    pub fault_injected: bool,
 }
 
 impl Instance {
@@ -71,6 +91,8 @@ impl Instance {
             simulation: None,
             stale: true,
             terminated: false,
+            #[cfg(feature = "fault-injection")]
+            fault_injected: false,
         }
     }
 
@@ -99,18 +121,21 @@ impl Instance {
         if let Some(tol) = tolerance {
             if !(tol > 0.0 && tol < 1.0) {
                 return Err(FmiError::error(format!(
-                    "tolerance = {tol} is invalid: it must be in (0, 1), e.g. 1e-4 (the \
-                     relative and absolute tolerance of the solver)"
+                    "tolerance = {} is invalid: it must be in (0, 1), e.g. 1e-4 (the \
+                     relative and absolute tolerance of the solver)",
+                    Num(tol)
                 )));
             }
         }
         if !start_time.is_finite() {
-            return Err(FmiError::error(format!("startTime = {start_time} must be finite")));
+            return Err(FmiError::error(format!("startTime = {} must be finite", Num(start_time))));
         }
         if let Some(stop) = stop_time {
             if stop.is_nan() || stop < start_time {
                 return Err(FmiError::error(format!(
-                    "stopTime = {stop} must be finite and not before startTime = {start_time}"
+                    "stopTime = {} is invalid: it must be a number not before startTime = {}",
+                    Num(stop),
+                    Num(start_time)
                 )));
             }
         }
@@ -201,22 +226,37 @@ impl Instance {
         let now = self.simulation().time();
         if !(h > 0.0 && h.is_finite()) {
             return Err(FmiError::error(format!(
-                "communicationStepSize = {h} is invalid: it must be positive and finite"
+                "communicationStepSize = {} is invalid: it must be positive and finite",
+                Num(h)
             )));
         }
         let mismatch = (t - now).abs();
         if mismatch.is_nan() || mismatch > TIME_SLACK * now.abs().max(1.0) {
             return Err(FmiError::error(format!(
-                "currentCommunicationPoint = {t} s does not match the FMU's time {now} s: \
-                 step from the end of the previous step"
+                "currentCommunicationPoint = {} s does not match the FMU's time {} s: \
+                 step from the end of the previous step",
+                Num(t),
+                Num(now)
             )));
         }
         let t_end = t + h;
+        // Abuse-test fix: a step too small for the resolution of time (at
+        // t = 1e15 s, 1 ms) returned fmi2OK without advancing the time.
+        if t_end <= now {
+            return Err(FmiError::error(format!(
+                "communicationStepSize = {} s does not advance the time {} s (below the \
+                 resolution of a double there); use a larger step or an earlier startTime",
+                Num(h),
+                Num(now)
+            )));
+        }
         if let Some(stop) = self.experiment.stop_time {
             if t_end > stop + TIME_SLACK * stop.abs().max(1.0) {
                 return Err(FmiError::error(format!(
-                    "a step to {t_end} s would pass the stopTime {stop} s set in \
-                     fmi2SetupExperiment; use a shorter step or a later stopTime"
+                    "a step to {} s would pass the stopTime {} s set in \
+                     fmi2SetupExperiment; use a shorter step or a later stopTime",
+                    Num(t_end),
+                    Num(stop)
                 )));
             }
         }
@@ -233,10 +273,12 @@ impl Instance {
                 Err(FmiError {
                     status: Status::Discard,
                     message: format!(
-                        "the step from {t} s to {t_end} s was not completed: {e}. Outputs \
+                        "the step from {} s to {} s was not completed: {e}. Outputs \
                          hold the last successful time {} s (fmi2GetRealStatus \
                          fmi2LastSuccessfulTime); fmi2Terminated is true",
-                        sim.time()
+                        Num(t),
+                        Num(t_end),
+                        Num(sim.time())
                     ),
                 })
             }
@@ -281,6 +323,18 @@ impl Instance {
         if let Some(sim) = &self.simulation {
             sim.write_outputs(&mut self.values);
         }
+        // Abuse-test fix: values the model leaves undefined (e.g. x_B with
+        // f = 1.8e308 Hz, whose phase 2*pi*f*t overflows) were returned as NaN
+        // with fmi2OK. Refuse them instead, naming the variable.
+        if let Some(&i) = indices.iter().find(|&&i| self.values.at(i).is_nan()) {
+            let t = self.simulation.as_ref().map_or(self.experiment.start_time, Simulation::time);
+            return Err(FmiError::error(format!(
+                "{} is undefined (NaN) at t = {} s for the current inputs and parameters; \
+                 change them (e.g. smaller values) or call fmi2Reset",
+                VARIABLES[i].name,
+                Num(t)
+            )));
+        }
         for (o, &i) in out.iter_mut().zip(&indices) {
             *o = self.values.at(i);
         }
@@ -316,13 +370,16 @@ impl Instance {
             }
             _ => {}
         }
-        if !value.is_finite() {
-            return Err(format!("{name} = {value} is not a finite number"));
-        }
         let (lo, hi) =
             (variable.min.unwrap_or(f64::NEG_INFINITY), variable.max.unwrap_or(f64::INFINITY));
+        // Abuse-test fix: the message names the allowed range here too.
+        if !value.is_finite() {
+            return Err(format!(
+                "{name} = {value} is not a finite number; allowed: finite values in [{lo}, {hi}]"
+            ));
+        }
         if value < lo || value > hi {
-            return Err(format!("{name} = {value} is outside its range [{lo}, {hi}]"));
+            return Err(format!("{name} = {} is outside its range [{lo}, {hi}]", Num(value)));
         }
         if variable.causality == Causality::Parameter {
             Parameters::check_value(variable.vr, value).map_err(|e| format!("{name} {e}"))?;
