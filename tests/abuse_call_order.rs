@@ -1,0 +1,215 @@
+//! A hostile master's call order, through the C ABI: every exported instance
+//! function in every state, with the state machine table of
+//! `src/fmi2/state_machine.rs` as the oracle. A call the table forbids must
+//! return fmi2Error, log exactly the table's message and change nothing; the
+//! instance must then still run normally. The error state is reached through
+//! a panic injected with the `fault-injection` feature:
+//! `cargo test --release --features fault-injection --test abuse_call_order`.
+
+mod abuse_support;
+mod common;
+
+use abuse_support::*;
+use common::{Slave, ERROR, OK};
+use fibre_pendulum::fmi2::exports::*;
+use fibre_pendulum::fmi2::state_machine::{Call, ModelState};
+use std::collections::BTreeSet;
+use std::ptr::null_mut;
+
+/// The names of the `extern "C"` functions defined in exports.rs.
+fn exported_functions() -> BTreeSet<String> {
+    let source = include_str!("../src/fmi2/exports.rs");
+    source
+        .lines()
+        .filter_map(|l| l.trim().split_once("extern \"C\" fn ").map(|(_, rest)| rest))
+        .filter_map(|rest| rest.split('(').next())
+        .map(str::to_string)
+        .collect()
+}
+
+#[test]
+fn the_call_list_is_every_exported_function() {
+    let mut expected: BTreeSet<String> = ALL_CALLS.iter().map(|c| c.name().to_string()).collect();
+    assert_eq!(expected.len(), ALL_CALLS.len(), "no call listed twice");
+    for f in ["fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2Instantiate"] {
+        expected.insert(f.to_string());
+    }
+    // 34 = the 25 common functions of FMI 2.0 and the 9 of Co-Simulation.
+    assert_eq!(expected.len(), 34);
+    assert_eq!(exported_functions(), expected);
+}
+
+/// One cell of the table: `call` in `target`, checked against the oracle.
+fn check_cell(target: ModelState, call: Call) {
+    let mut s = reach(target);
+    let before = message_count(&s);
+    let verdict = call.check(target);
+    // SAFETY: live instance; FreeInstance is handled below.
+    let status = unsafe { invoke(s.c, call) };
+    let Some(status) = status else {
+        s.c = null_mut(); // freed by the call: FreeInstance is allowed in every state
+        assert!(verdict.is_ok(), "FreeInstance is allowed in {}", target.name());
+        return;
+    };
+    let new = messages_since(&s, before);
+    match verdict {
+        Err(message) => {
+            assert_eq!(status, ERROR, "{} in {}", call.name(), target.name());
+            assert_eq!(new, vec![(ERROR, message)], "{} in {}", call.name(), target.name());
+            assert_eq!(state(&s), target, "a rejected call changes no state");
+        }
+        Ok(()) => {
+            assert!((OK..=4).contains(&status), "{} returned {status}", call.name());
+            let refused = new.iter().find(|m| m.1.contains("is not allowed in state"));
+            assert!(refused.is_none(), "{} in {}: {refused:?}", call.name(), target.name());
+        }
+    }
+    assert_sound(&s);
+}
+
+#[test]
+fn every_call_in_every_state_follows_the_table() {
+    let mut cases = 0;
+    for target in reachable_states() {
+        for call in ALL_CALLS {
+            check_cell(target, call);
+            cases += 1;
+        }
+    }
+    report("call x state cells", cases);
+}
+
+#[test]
+fn a_null_instance_is_rejected_by_every_call() {
+    for call in ALL_CALLS {
+        // SAFETY: NULL is a documented argument of every instance function.
+        let status = unsafe { invoke(null_mut(), call) };
+        assert!(status.is_none_or(|s| s == ERROR), "{} on NULL: {status:?}", call.name());
+    }
+    report("NULL instance", ALL_CALLS.len());
+}
+
+#[test]
+fn double_terminate_is_rejected() {
+    let s = reach(ModelState::Terminated);
+    let before = message_count(&s);
+    // SAFETY: live instance.
+    let status = unsafe { fmi2Terminate(s.c) };
+    assert_rejected(&s, before, status, ERROR, &["fmi2Terminate", "state terminated"]);
+    assert_sound(&s);
+}
+
+#[test]
+fn setup_experiment_twice_in_instantiated_takes_the_second() {
+    let s = Slave::new();
+    // SAFETY: live instance.
+    unsafe {
+        assert_eq!(fmi2SetupExperiment(s.c, 1, 1e-4, 0.0, 1, 0.002), OK);
+        assert_eq!(fmi2SetupExperiment(s.c, 1, 1e-4, 0.0, 0, 0.0), OK, "allowed again");
+        assert_eq!(fmi2EnterInitializationMode(s.c), OK);
+        assert_eq!(fmi2ExitInitializationMode(s.c), OK);
+    }
+    s.run(1e-3, 5); // past the first call's stop time of 2 ms
+    assert!(problems(&s).is_empty(), "{:?}", problems(&s));
+}
+
+#[test]
+fn reset_in_every_state_then_a_full_normal_run() {
+    let states = reachable_states();
+    for target in &states {
+        assert_sound(&reach(*target));
+    }
+    report("reset per state", states.len());
+}
+
+#[test]
+fn free_instance_in_every_state() {
+    let states = reachable_states();
+    for target in &states {
+        let mut s = reach(*target);
+        // SAFETY: live instance, freed once here.
+        unsafe { fmi2FreeInstance(s.c) };
+        s.c = null_mut();
+    }
+    // SAFETY: NULL is allowed.
+    unsafe { fmi2FreeInstance(null_mut()) };
+    report("free per state", states.len() + 1);
+}
+
+/// No panic crosses `extern "C"`: with the `fault-injection` feature a
+/// panic is forced inside each function in turn.
+#[cfg(feature = "fault-injection")]
+mod fault_injection {
+    use super::*;
+    use fibre_pendulum::fmi2::types::FMI2_CO_SIMULATION;
+    use fibre_pendulum::model_description::GUID;
+    use std::ffi::CString;
+
+    /// The first state in which the table allows `call`.
+    fn allowed_state(call: Call) -> Option<ModelState> {
+        reachable_states()
+            .into_iter()
+            .filter(|s| *s != ModelState::Error)
+            .find(|s| call.check(*s).is_ok())
+    }
+
+    #[test]
+    fn a_panic_in_do_step_is_an_error_then_reset_recovers() {
+        let s = slave_named(PANIC_IN_DO_STEP);
+        s.init(1e-4);
+        let before = message_count(&s);
+        let status = s.step(0.0, 1e-3);
+        let words = ["fmi2DoStep", "internal error", "fault injection", "error state", "fmi2Reset"];
+        assert_rejected(&s, before, status, ERROR, &words);
+        assert_eq!(state(&s), ModelState::Error);
+        // fmi2DoStep after an error: refused by the state machine.
+        let before = message_count(&s);
+        let status = s.step(0.0, 1e-3);
+        assert_rejected(&s, before, status, ERROR, &["fmi2DoStep", "not allowed in state error"]);
+        assert!(s.get("phi").is_finite(), "values stay readable in the error state");
+        assert_sound(&s);
+    }
+
+    #[test]
+    fn a_panic_in_any_function_is_caught() {
+        let mut cases = 0;
+        for call in ALL_CALLS.into_iter().filter(|c| *c != Call::FreeInstance) {
+            let Some(target) = allowed_state(call) else { continue };
+            let s = reach_named(target, &format!("fault-injection:panic:{}", call.name()));
+            let before = message_count(&s);
+            // SAFETY: live instance.
+            let status = unsafe { invoke(s.c, call) }.unwrap();
+            let words = [call.name(), "internal error", "fault injection"];
+            assert_rejected(&s, before, status, ERROR, &words);
+            assert_eq!(state(&s), ModelState::Error, "{}", call.name());
+            assert_sound(&s);
+            cases += 1;
+        }
+        report("panic per function", cases);
+    }
+
+    #[test]
+    fn a_panic_in_instantiate_is_logged_then_null() {
+        let log = Box::new(common::Log::default());
+        let cb = common::callbacks(&log);
+        let name = CString::new("fault-injection:panic:fmi2Instantiate").unwrap();
+        let guid = CString::new(GUID).unwrap();
+        // SAFETY: valid C strings and callbacks.
+        let c = unsafe {
+            fmi2Instantiate(
+                name.as_ptr(),
+                FMI2_CO_SIMULATION,
+                guid.as_ptr(),
+                std::ptr::null(),
+                &cb,
+                0,
+                0,
+            )
+        };
+        assert!(c.is_null());
+        let messages = log.0.lock().unwrap();
+        assert_eq!(messages.len(), 1, "{messages:?}");
+        assert_eq!(messages[0].0, ERROR);
+        assert!(messages[0].2.contains("fmi2Instantiate: internal error"), "{messages:?}");
+    }
+}

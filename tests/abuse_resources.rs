@@ -1,0 +1,460 @@
+//! A hostile master's resources, through the C ABI: every form of the
+//! fmi2Instantiate arguments (NULL and non-UTF-8 strings, wrong GUIDs and
+//! types, resource locations, NULL callbacks), instances on many threads,
+//! instantiate/free and dlopen/dlclose cycles without growth of memory or of
+//! mapped copies, and the workload that tests/valgrind.sh runs under memcheck.
+//! The tests of this file run one at a time (they measure the process).
+
+mod abuse_support;
+mod common;
+
+use abuse_support::*;
+use common::{callbacks, Log, Slave, ERROR, OK};
+use fibre_pendulum::fmi2::exports::*;
+use fibre_pendulum::fmi2::instance::Instance;
+use fibre_pendulum::fmi2::types::*;
+use fibre_pendulum::model_description::GUID;
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::ffi::{c_char, c_void, CString};
+use std::path::PathBuf;
+use std::ptr::{null, null_mut};
+use std::sync::atomic::{AtomicIsize, AtomicUsize, Ordering};
+use std::sync::{Mutex, MutexGuard};
+
+/// Counts the bytes live on the heap of this process (the library is linked
+/// in statically, so its allocations are counted too).
+struct Counting;
+
+static LIVE_BYTES: AtomicIsize = AtomicIsize::new(0);
+
+// SAFETY: forwards to the system allocator; only counts.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        LIVE_BYTES.fetch_add(layout.size() as isize, Ordering::Relaxed);
+        // SAFETY: the caller's contract of GlobalAlloc::alloc.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        LIVE_BYTES.fetch_sub(layout.size() as isize, Ordering::Relaxed);
+        // SAFETY: the caller's contract of GlobalAlloc::dealloc.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static ALLOCATOR: Counting = Counting;
+
+/// Serializes the tests of this file: they measure the whole process.
+fn serial() -> MutexGuard<'static, ()> {
+    static LOCK: Mutex<()> = Mutex::new(());
+    LOCK.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// Resident memory of this process [kB] (VmRSS of /proc/self/status).
+fn rss_kb() -> usize {
+    let status = std::fs::read_to_string("/proc/self/status").unwrap();
+    let line = status.lines().find(|l| l.starts_with("VmRSS:")).unwrap();
+    line.split_whitespace().nth(1).unwrap().parse().unwrap()
+}
+
+/// `Some(bytes)` as a C string, NULL for `None`.
+fn c_string(bytes: Option<&[u8]>) -> Option<CString> {
+    bytes.map(|b| CString::new(b).unwrap())
+}
+
+fn ptr(s: &Option<CString>) -> *const c_char {
+    s.as_ref().map_or(null(), |s| s.as_ptr())
+}
+
+/// fmi2Instantiate with raw arguments: (component, log).
+fn instantiate_raw(
+    name: Option<&[u8]>,
+    fmu_type: Fmi2Type,
+    guid: Option<&[u8]>,
+    resources: Option<&[u8]>,
+    logging_on: Fmi2Boolean,
+) -> (Fmi2Component, Box<Log>) {
+    let log = Box::new(Log::default());
+    let cb = callbacks(&log);
+    let (name, guid, resources) = (c_string(name), c_string(guid), c_string(resources));
+    // SAFETY: NULL or valid C strings; valid callbacks that outlive the instance.
+    let c = unsafe {
+        fmi2Instantiate(ptr(&name), fmu_type, ptr(&guid), ptr(&resources), &cb, 0, logging_on)
+    };
+    (c, log)
+}
+
+/// An instantiation that must fail, logging one error with `words`.
+#[track_caller]
+fn assert_refused(args: (Fmi2Component, Box<Log>), words: &[&str]) {
+    let (c, log) = args;
+    assert!(c.is_null(), "refused");
+    let messages = log.0.lock().unwrap();
+    assert_eq!(messages.len(), 1, "{messages:?}");
+    assert_eq!(messages[0].0, ERROR);
+    for w in words {
+        assert!(messages[0].2.contains(w), "{:?} should contain {w:?}", messages[0].2);
+    }
+}
+
+/// An instantiation that must succeed; the instance then runs normally.
+#[track_caller]
+fn assert_works(args: (Fmi2Component, Box<Log>)) -> Slave {
+    let (c, log) = args;
+    assert!(!c.is_null(), "instantiated: {:?}", log.0.lock().unwrap());
+    let s = Slave { c, log };
+    assert_eq!(normal_run(&s), reference_outputs());
+    s
+}
+
+const GUID_BYTES: &[u8] = GUID.as_bytes();
+
+#[test]
+fn instance_names_in_every_form() {
+    let _serial = serial();
+    let cs = FMI2_CO_SIMULATION;
+    assert_refused(instantiate_raw(None, cs, Some(GUID_BYTES), None, 0), &["instanceName is NULL"]);
+    assert_refused(instantiate_raw(Some(b""), cs, Some(GUID_BYTES), None, 0), &["or empty"]);
+    let garbage: &[u8] = b"\xff\xfe\x80 not UTF-8 \xc3";
+    let s = assert_works(instantiate_raw(Some(garbage), cs, Some(GUID_BYTES), None, 0));
+    // SAFETY: live instance created by fmi2Instantiate.
+    let name = unsafe { (*s.c.cast::<Instance>()).logger.instance_name().to_string() };
+    assert_eq!(name, String::from_utf8_lossy(garbage), "kept as lossy UTF-8");
+    // printf conversions in the name and a 1 MB name.
+    let long = vec![b'n'; 1 << 20];
+    for name in [&b"%s%n%d%%"[..], &long] {
+        let s = assert_works(instantiate_raw(Some(name), cs, Some(GUID_BYTES), None, 0));
+        assert_eq!(s.set("k_v", -1.0), ERROR, "an error message with this name");
+    }
+    report("instance names", 5);
+}
+
+#[test]
+fn guids_and_types_in_every_form() {
+    let _serial = serial();
+    let cs = FMI2_CO_SIMULATION;
+    let name = Some(&b"abuse"[..]);
+    assert_refused(instantiate_raw(name, cs, None, None, 0), &["fmuGUID NULL"]);
+    let upper = GUID.to_uppercase();
+    let unbraced = GUID.trim_matches(|c| c == '{' || c == '}');
+    let spaced = format!("{GUID} ");
+    let wrong: [&[u8]; 6] =
+        [b"\xff\xfe garbage", b"", upper.as_bytes(), unbraced.as_bytes(), spaced.as_bytes(), b"{}"];
+    for guid in wrong {
+        assert_refused(instantiate_raw(name, cs, Some(guid), None, 0), &["fmuGUID", GUID]);
+    }
+    for fmu_type in [2, -1, i32::MAX, i32::MIN] {
+        let words = [format!("fmuType = {fmu_type} is neither")];
+        let words: Vec<&str> = words.iter().map(String::as_str).collect();
+        assert_refused(instantiate_raw(name, fmu_type, Some(GUID_BYTES), None, 0), &words);
+    }
+    report("GUIDs and types", 11);
+}
+
+#[test]
+fn resource_locations_in_every_form() {
+    let _serial = serial();
+    let forms: [Option<&[u8]>; 9] = [
+        None,
+        Some(b"file:///tmp/x"),
+        Some(b"file:/tmp/x"),
+        Some(b"file:///tmp/x/"),
+        Some(b"file:///tmp/with%20space/resources"),
+        Some(b"file://localhost/tmp/x"),
+        Some(b""),
+        Some(b"\xff\xfe not UTF-8"),
+        Some(b"http://127.0.0.1/unused"),
+    ];
+    for resources in forms {
+        let args =
+            instantiate_raw(Some(b"abuse"), FMI2_CO_SIMULATION, Some(GUID_BYTES), resources, 1);
+        let s = assert_works(args);
+        let log = s.log.0.lock().unwrap();
+        let event = log.iter().find(|m| m.2.contains("instantiated (Co-Simulation, resources"));
+        assert!(event.is_some(), "{resources:?}: {log:?}");
+    }
+    report("resource locations", forms.len());
+}
+
+static CALLBACK_CALLS: AtomicUsize = AtomicUsize::new(0);
+
+extern "C" fn counting_allocate(n: usize, size: usize) -> *mut c_void {
+    CALLBACK_CALLS.fetch_add(1, Ordering::SeqCst);
+    // SAFETY: plain calloc.
+    unsafe { libc::calloc(n, size) }
+}
+
+extern "C" fn counting_free(p: *mut c_void) {
+    CALLBACK_CALLS.fetch_add(1, Ordering::SeqCst);
+    // SAFETY: `p` came from counting_allocate (or is NULL).
+    unsafe { libc::free(p) }
+}
+
+extern "C" fn counting_step_finished(_env: *mut c_void, _status: Fmi2Status) {
+    CALLBACK_CALLS.fetch_add(1, Ordering::SeqCst);
+}
+
+#[test]
+fn callbacks_in_every_form() {
+    let _serial = serial();
+    let (name, guid) = (CString::new("abuse").unwrap(), CString::new(GUID).unwrap());
+    let instantiate = |cb: *const CallbackFunctions| {
+        // SAFETY: valid strings; `cb` NULL or valid for the instance's life.
+        unsafe {
+            fmi2Instantiate(name.as_ptr(), FMI2_CO_SIMULATION, guid.as_ptr(), null(), cb, 0, 1)
+        }
+    };
+    assert!(instantiate(null()).is_null(), "NULL callbacks: no logger to tell, NULL");
+    // NULL logger: errors are dropped silently, everything else works.
+    let log = Box::new(Log::default());
+    let mut cb = CallbackFunctions { logger: None, ..callbacks(&log) };
+    let s = Slave { c: instantiate(&cb), log };
+    assert_eq!(s.set("k_v", f64::NAN), ERROR);
+    assert_eq!(s.step(0.0, 1e-3), ERROR);
+    assert_eq!(normal_run(&s), reference_outputs());
+    drop(s);
+    // Memory and stepFinished callbacks are never called (the FMU does not
+    // use them: canNotUseMemoryManagementFunctions, synchronous fmi2DoStep).
+    let log = Box::new(Log::default());
+    cb = CallbackFunctions {
+        allocate_memory: Some(counting_allocate),
+        free_memory: Some(counting_free),
+        step_finished: Some(counting_step_finished),
+        ..callbacks(&log)
+    };
+    let s = Slave { c: instantiate(&cb), log };
+    assert_eq!(normal_run(&s), reference_outputs());
+    drop(s);
+    assert_eq!(CALLBACK_CALLS.load(Ordering::SeqCst), 0);
+    // visible and loggingOn with values other than 0/1.
+    let log = Box::new(Log::default());
+    let cb = callbacks(&log);
+    // SAFETY: valid strings and callbacks.
+    let c = unsafe {
+        fmi2Instantiate(name.as_ptr(), FMI2_CO_SIMULATION, guid.as_ptr(), null(), &cb, 42, -7)
+    };
+    assert_works((c, log));
+    report("callbacks", 4);
+}
+
+/// Parameters of the `k`-th instance of the concurrency test: each differs.
+fn configure(s: &Slave, k: usize) {
+    assert_eq!(s.set("f", 4.0 + 0.05 * k as f64), OK);
+    assert_eq!(s.set("phi_start", 1e-3 * k as f64), OK);
+}
+
+/// 0.2 s of the default model, the instances of `ks` stepped in turn;
+/// the outputs of each, as bits.
+fn run_interleaved(ks: &[usize]) -> Vec<(usize, Vec<u64>)> {
+    let slaves: Vec<Slave> = ks.iter().map(|_| Slave::new()).collect();
+    for (s, &k) in slaves.iter().zip(ks) {
+        configure(s, k);
+        s.init(1e-4);
+    }
+    for i in 0..200 {
+        for s in &slaves {
+            assert_eq!(s.step(i as f64 * 1e-3, 1e-3), OK);
+        }
+    }
+    let bits = |s: &Slave| outputs(s).iter().map(|x| x.to_bits()).collect();
+    ks.iter().zip(&slaves).map(|(&k, s)| (k, bits(s))).collect()
+}
+
+#[test]
+fn sixty_four_instances_on_eight_threads_match_a_serial_run() {
+    let _serial = serial();
+    let serial: Vec<_> = (0..64).flat_map(|k| run_interleaved(&[k])).collect();
+    let mut parallel: Vec<_> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..8)
+            .map(|t| {
+                let ks: Vec<usize> = (0..8).map(|i| t * 8 + i).collect();
+                scope.spawn(move || run_interleaved(&ks))
+            })
+            .collect();
+        handles.into_iter().flat_map(|h| h.join().unwrap()).collect()
+    });
+    parallel.sort_by_key(|(k, _)| *k);
+    assert_eq!(parallel, serial, "bit-identical to the serial run");
+    assert_ne!(serial[0].1, serial[1].1, "the instances really differ");
+    report("instances on threads", 64);
+}
+
+/// One instantiate/initialize/step/free cycle (and an error message).
+fn cycle() {
+    let s = Slave::new();
+    s.init(1e-4);
+    assert_eq!(s.step(0.0, 1e-3), OK);
+    assert_eq!(s.set("phi", 1.0), ERROR);
+}
+
+#[test]
+fn ten_thousand_instantiate_free_cycles_do_not_grow_memory() {
+    let _serial = serial();
+    for _ in 0..200 {
+        cycle(); // warm-up: lazily initialized tables, allocator pools
+    }
+    let (rss, live) = (rss_kb(), LIVE_BYTES.load(Ordering::SeqCst));
+    for _ in 0..10_000 {
+        cycle();
+    }
+    let (rss_growth, live_growth) =
+        (rss_kb() as isize - rss as isize, LIVE_BYTES.load(Ordering::SeqCst) - live);
+    println!("[abuse] 10000 cycles: VmRSS {rss_growth:+} kB, live heap {live_growth:+} bytes");
+    assert!(live_growth.abs() < 4096, "the heap grew by {live_growth} bytes");
+    assert!(rss_growth < 2048, "VmRSS grew by {rss_growth} kB");
+    report("instantiate/free cycles", 10_000);
+}
+
+/// The shared library cargo built for this test run (the cdylib target of
+/// the package, next to the test binary in target/<profile>/deps), or
+/// $FIBRE_PENDULUM_SO.
+fn shared_library() -> PathBuf {
+    if let Some(path) = std::env::var_os("FIBRE_PENDULUM_SO") {
+        return PathBuf::from(path);
+    }
+    let exe = std::env::current_exe().unwrap();
+    let deps = exe.parent().unwrap();
+    [deps.join("libfibre_pendulum.so"), deps.parent().unwrap().join("libfibre_pendulum.so")]
+        .into_iter()
+        .find(|p| p.is_file())
+        .expect("libfibre_pendulum.so next to the test binary (cargo builds the cdylib)")
+        .canonicalize()
+        .unwrap()
+}
+
+/// Lines of /proc/self/maps that map `path`.
+fn mapped_copies(path: &std::path::Path) -> usize {
+    let maps = std::fs::read_to_string("/proc/self/maps").unwrap();
+    let path = path.to_str().unwrap();
+    maps.lines().filter(|l| l.ends_with(path)).count()
+}
+
+/// A library opened with dlopen; closed with dlclose on drop.
+struct Library(*mut c_void);
+
+impl Library {
+    fn open(path: &std::path::Path) -> Self {
+        let c_path = CString::new(path.to_str().unwrap()).unwrap();
+        // SAFETY: valid C string.
+        let handle = unsafe { libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL) };
+        assert!(!handle.is_null(), "dlopen {}", path.display());
+        Self(handle)
+    }
+
+    /// The function `name` as `F`.
+    ///
+    /// # Safety
+    /// `F` is the function pointer type of the symbol; not used after drop.
+    unsafe fn get<F: Copy>(&self, name: &std::ffi::CStr) -> F {
+        // SAFETY: live handle, NUL-terminated name.
+        let p = unsafe { libc::dlsym(self.0, name.as_ptr()) };
+        assert!(!p.is_null(), "dlsym {name:?}");
+        // SAFETY: `F` is a pointer-sized function pointer type by the contract.
+        unsafe { std::mem::transmute_copy(&p) }
+    }
+}
+
+impl Drop for Library {
+    fn drop(&mut self) {
+        // SAFETY: the handle came from dlopen and is closed once.
+        assert_eq!(unsafe { libc::dlclose(self.0) }, 0);
+    }
+}
+
+type Instantiate = unsafe extern "C" fn(
+    Fmi2String,
+    Fmi2Type,
+    Fmi2String,
+    Fmi2String,
+    *const CallbackFunctions,
+    Fmi2Boolean,
+    Fmi2Boolean,
+) -> Fmi2Component;
+type Setup = unsafe extern "C" fn(Fmi2Component, i32, f64, f64, i32, f64) -> Fmi2Status;
+type Simple = unsafe extern "C" fn(Fmi2Component) -> Fmi2Status;
+type DoStep = unsafe extern "C" fn(Fmi2Component, f64, f64, i32) -> Fmi2Status;
+type SetReal = unsafe extern "C" fn(Fmi2Component, *const u32, usize, *const f64) -> Fmi2Status;
+type Free = unsafe extern "C" fn(Fmi2Component);
+
+/// Loads the library, runs 10 ms and a rejected call through it, unloads it.
+fn dl_cycle(path: &std::path::Path) {
+    let lib = Library::open(path);
+    let log = Box::new(Log::default());
+    let cb = callbacks(&log);
+    let (name, guid) = (CString::new("dl").unwrap(), CString::new(GUID).unwrap());
+    // SAFETY: the symbols' real signatures (src/fmi2/exports.rs); the
+    // function pointers are not used after `lib` is dropped.
+    unsafe {
+        let c = lib.get::<Instantiate>(c"fmi2Instantiate")(
+            name.as_ptr(),
+            FMI2_CO_SIMULATION,
+            guid.as_ptr(),
+            null(),
+            &cb,
+            0,
+            0,
+        );
+        assert!(!c.is_null());
+        assert_eq!(lib.get::<Setup>(c"fmi2SetupExperiment")(c, 1, 1e-4, 0.0, 0, 0.0), OK);
+        assert_eq!(lib.get::<Simple>(c"fmi2EnterInitializationMode")(c), OK);
+        assert_eq!(lib.get::<Simple>(c"fmi2ExitInitializationMode")(c), OK);
+        let step = lib.get::<DoStep>(c"fmi2DoStep");
+        for i in 0..10 {
+            assert_eq!(step(c, i as f64 * 1e-3, 1e-3, 1), OK);
+        }
+        let nan = f64::NAN;
+        assert_eq!(lib.get::<SetReal>(c"fmi2SetReal")(c, &common::vr("x"), 1, &nan), ERROR);
+        assert_eq!(lib.get::<Simple>(c"fmi2Terminate")(c), OK);
+        lib.get::<Free>(c"fmi2FreeInstance")(c);
+    }
+    assert_eq!(log.0.lock().unwrap().len(), 1, "the one error");
+    drop(lib);
+}
+
+#[test]
+fn two_hundred_dlopen_dlclose_cycles_unload_the_library() {
+    let _serial = serial();
+    let path = shared_library();
+    assert_eq!(mapped_copies(&path), 0, "{} is not mapped before", path.display());
+    for _ in 0..5 {
+        dl_cycle(&path);
+    }
+    let rss = rss_kb();
+    for i in 0..200 {
+        dl_cycle(&path);
+        assert_eq!(mapped_copies(&path), 0, "mapped after dlclose of cycle {i}");
+    }
+    let growth = rss_kb() as isize - rss as isize;
+    println!("[abuse] 200 dlopen/dlclose cycles of {}: VmRSS {growth:+} kB", path.display());
+    // The known leak of tests/valgrind.supp (2 KiB per reload) accounts for
+    // ~400 kB of this; more means a new leak.
+    assert!(growth < 1024, "VmRSS grew by {growth} kB");
+    report("dlopen/dlclose cycles", 200);
+}
+
+/// What tests/valgrind.sh runs under memcheck: every kind of C-boundary
+/// traffic, briefly. Also an ordinary test.
+#[test]
+fn valgrind_workload() {
+    let _serial = serial();
+    for _ in 0..20 {
+        cycle();
+    }
+    let _ = instantiate_raw(None, FMI2_CO_SIMULATION, Some(GUID_BYTES), None, 0);
+    let _ = instantiate_raw(Some(b"\xff"), 7, Some(b"\xfe"), Some(b"\x80"), 1);
+    let s = Slave::new();
+    assert_eq!(s.set("x", f64::NAN), ERROR);
+    s.init(1e-4);
+    s.run(1e-3, 20);
+    assert_eq!(s.set("x", 1e300), OK);
+    assert_eq!(s.step(0.02, 1e-3), common::DISCARD);
+    // SAFETY: live instance; NULL arrays with nvr = 0 and nvr = 1.
+    unsafe {
+        assert_eq!(fmi2GetReal(s.c, null(), 0, null_mut()), OK);
+        assert_eq!(fmi2GetReal(s.c, null(), 1, null_mut()), ERROR);
+        assert_eq!(fmi2Reset(s.c), OK);
+    }
+    assert_eq!(normal_run(&s), reference_outputs());
+    drop(s);
+    dl_cycle(&shared_library());
+}

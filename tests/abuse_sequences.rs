@@ -1,0 +1,56 @@
+//! Random sequences of FMI calls with random arguments (the decoder and
+//! oracle of `tests/abuse_support/sequence.rs`, shared with the cargo-fuzz
+//! target `fuzz/fuzz_targets/api_sequence.rs`), from a seeded PRNG: the same
+//! sequences every run. A short run by default; a long one with
+//! `ABUSE_SEQUENCES=100000 ABUSE_SEED=7 cargo test --release --test abuse_sequences -- --nocapture`.
+
+#[path = "abuse_support/sequence.rs"]
+mod sequence;
+
+use std::time::{Duration, Instant};
+
+/// xorshift64*: a small PRNG that needs no dependency.
+struct Prng(u64);
+
+impl Prng {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
+    }
+
+    /// `n` random bytes.
+    fn bytes(&mut self, n: usize) -> Vec<u8> {
+        (0..n).map(|_| self.next() as u8).collect()
+    }
+}
+
+fn env_or(name: &str, default: u64) -> u64 {
+    std::env::var(name).ok().and_then(|v| v.parse().ok()).unwrap_or(default)
+}
+
+#[test]
+fn random_call_sequences_keep_the_oracle() {
+    let (count, seed) = (env_or("ABUSE_SEQUENCES", 3000), env_or("ABUSE_SEED", 1));
+    let mut prng = Prng(seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1);
+    let mut total = sequence::Stats::default();
+    let started = Instant::now();
+    let mut slowest = (Duration::ZERO, 0);
+    for i in 0..count {
+        let len = 16 + (prng.next() % 1024) as usize;
+        let data = prng.bytes(len);
+        let t = Instant::now();
+        total += sequence::run(&data);
+        let took = t.elapsed();
+        assert!(took < Duration::from_secs(60), "sequence {i} (seed {seed}) hung: {took:?}");
+        slowest = slowest.max((took, i));
+    }
+    println!(
+        "[abuse] {count} random sequences (seed {seed}): {total:?} in {:?}, slowest #{} {:?}",
+        started.elapsed(),
+        slowest.1,
+        slowest.0
+    );
+    assert!(total.instances > count / 2 && total.ok > total.calls / 10, "{total:?}");
+}

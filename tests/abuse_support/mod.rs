@@ -1,0 +1,347 @@
+//! Helpers of the abuse suites (`tests/abuse_*.rs`): a careless or hostile
+//! master built on `tests/common`. It reaches every state of the FMI 2.0
+//! Co-Simulation state machine by a legal sequence, calls every exported
+//! instance function with plausible arguments, and checks that an instance is
+//! still sound afterwards.
+#![allow(dead_code)]
+
+use crate::common::{callbacks, Log, Slave, DISCARD, ERROR, OK};
+use fibre_pendulum::fmi2::exports::*;
+use fibre_pendulum::fmi2::instance::Instance;
+use fibre_pendulum::fmi2::state_machine::{Call, ModelState};
+use fibre_pendulum::fmi2::types::*;
+use fibre_pendulum::model_description::{Causality, Kind, Variable, GUID, VARIABLES};
+use std::ffi::{c_char, CString};
+use std::ptr::{null, null_mut};
+
+/// Every instance function of the API (all but fmi2GetTypesPlatform,
+/// fmi2GetVersion and fmi2Instantiate); `abuse_call_order` checks this list
+/// against the functions exported by `src/fmi2/exports.rs`.
+pub const ALL_CALLS: [Call; 31] = {
+    use Call::*;
+    [
+        SetDebugLogging,
+        FreeInstance,
+        SetupExperiment,
+        EnterInitializationMode,
+        ExitInitializationMode,
+        Terminate,
+        Reset,
+        GetReal,
+        GetInteger,
+        GetBoolean,
+        GetString,
+        SetReal,
+        SetInteger,
+        SetBoolean,
+        SetString,
+        GetFmuState,
+        SetFmuState,
+        FreeFmuState,
+        SerializedFmuStateSize,
+        SerializeFmuState,
+        DeSerializeFmuState,
+        GetDirectionalDerivative,
+        SetRealInputDerivatives,
+        GetRealOutputDerivatives,
+        DoStep,
+        CancelStep,
+        GetStatus,
+        GetRealStatus,
+        GetIntegerStatus,
+        GetBooleanStatus,
+        GetStringStatus,
+    ]
+};
+
+/// The states a master can reach: the error state only through a panic, so
+/// only with the `fault-injection` feature.
+pub fn reachable_states() -> Vec<ModelState> {
+    let mut states = vec![
+        ModelState::Instantiated,
+        ModelState::InitializationMode,
+        ModelState::StepComplete,
+        ModelState::StepFailed,
+        ModelState::Terminated,
+    ];
+    if cfg!(feature = "fault-injection") {
+        states.push(ModelState::Error);
+    }
+    states
+}
+
+/// Name of an instance whose first fmi2DoStep panics (feature `fault-injection`).
+pub const PANIC_IN_DO_STEP: &str = "fault-injection:panic";
+
+/// A Co-Simulation slave named `name`, with the recording logger.
+pub fn slave_named(name: &str) -> Slave {
+    let log = Box::new(Log::default());
+    let cb = callbacks(&log);
+    let name = CString::new(name).unwrap();
+    let guid = CString::new(GUID).unwrap();
+    // SAFETY: valid C strings and callbacks; the log outlives the instance.
+    let c = unsafe {
+        fmi2Instantiate(name.as_ptr(), FMI2_CO_SIMULATION, guid.as_ptr(), null(), &cb, 0, 0)
+    };
+    assert!(!c.is_null(), "instantiation of {name:?}");
+    Slave { c, log }
+}
+
+/// The instance's state, read through the component pointer (the oracle's
+/// view; the C API has no call for it).
+pub fn state(s: &Slave) -> ModelState {
+    // SAFETY: `s.c` is a live instance created by fmi2Instantiate (an `Instance`).
+    unsafe { (*s.c.cast::<Instance>()).state }
+}
+
+/// All messages logged so far with a status of fmi2Discard or worse.
+pub fn problems(s: &Slave) -> Vec<(Fmi2Status, String)> {
+    let log = s.log.0.lock().unwrap();
+    log.iter().filter(|m| m.0 >= DISCARD).map(|m| (m.0, m.2.clone())).collect()
+}
+
+/// Number of messages logged so far.
+pub fn message_count(s: &Slave) -> usize {
+    s.log.0.lock().unwrap().len()
+}
+
+/// Messages logged after the first `n`.
+pub fn messages_since(s: &Slave, n: usize) -> Vec<(Fmi2Status, String)> {
+    let log = s.log.0.lock().unwrap();
+    log[n.min(log.len())..].iter().map(|m| (m.0, m.2.clone())).collect()
+}
+
+/// Asserts that the call returned `status` and that its one new message
+/// (after the first `before`) has that status and contains every `words`.
+#[track_caller]
+pub fn assert_rejected(
+    s: &Slave,
+    before: usize,
+    got: Fmi2Status,
+    status: Fmi2Status,
+    words: &[&str],
+) {
+    let new = messages_since(s, before);
+    assert_eq!(got, status, "status; messages {new:?}");
+    assert_eq!(new.len(), 1, "exactly one message for the rejected call: {new:?}");
+    assert_eq!(new[0].0, status, "message status: {new:?}");
+    for w in words {
+        assert!(new[0].1.contains(w), "message {:?} should contain {w:?}", new[0].1);
+    }
+}
+
+/// Setup with tolerance 1e-4 from 0 s without a stop time.
+pub fn setup(s: &Slave) {
+    // SAFETY: live instance.
+    assert_eq!(unsafe { fmi2SetupExperiment(s.c, 1, 1e-4, 0.0, 0, 0.0) }, OK);
+}
+
+/// A fresh slave (named `name`) brought into `target` by a legal sequence.
+pub fn reach_named(target: ModelState, name: &str) -> Slave {
+    let name = if target == ModelState::Error { PANIC_IN_DO_STEP } else { name };
+    let s = slave_named(name);
+    // SAFETY: live instance throughout.
+    unsafe {
+        match target {
+            ModelState::Instantiated => {}
+            ModelState::InitializationMode => {
+                setup(&s);
+                assert_eq!(fmi2EnterInitializationMode(s.c), OK);
+            }
+            // Right after initialization: `invoke` steps from 0 s.
+            ModelState::StepComplete => s.init(1e-4),
+            ModelState::StepFailed => {
+                s.init(1e-4);
+                assert_eq!(s.step(0.0, 1e-3), OK);
+                // An anchor displacement of 1e300 m overflows the fibre force.
+                assert_eq!(s.set("x", 1e300), OK);
+                assert_eq!(s.step(1e-3, 1e-3), DISCARD);
+            }
+            ModelState::Terminated => {
+                s.init(1e-4);
+                assert_eq!(s.step(0.0, 1e-3), OK);
+                assert_eq!(fmi2Terminate(s.c), OK);
+            }
+            ModelState::Error => {
+                s.init(1e-4);
+                assert_eq!(s.step(0.0, 1e-3), ERROR, "the injected panic");
+            }
+        }
+    }
+    assert_eq!(state(&s), target, "reached {}", target.name());
+    s
+}
+
+/// [`reach_named`] with the name "abuse".
+pub fn reach(target: ModelState) -> Slave {
+    reach_named(target, "abuse")
+}
+
+/// Calls `call` on `c` with plausible, well-formed arguments (valid pointers,
+/// known value references, a step from the start time). FreeInstance frees `c`.
+///
+/// # Safety
+/// `c` is NULL or a live instance; after FreeInstance it is dangling.
+pub unsafe fn invoke(c: Fmi2Component, call: Call) -> Option<Fmi2Status> {
+    use Call::*;
+    let (real, int, boolean) = (crate::common::vr("x"), vr_of("n_masses"), vr_of("clamp_force"));
+    let (mut r, mut i, mut b, mut s) = (0.0, 0, 0, null::<c_char>());
+    let mut fmu_state: Fmi2FmuState = null_mut();
+    let mut size = 0usize;
+    let mut bytes = [0 as Fmi2Byte; 16];
+    let order = 1;
+    let mut status = OK;
+    // SAFETY: by the contract of this function; every pointer argument
+    // points to a live local of the right type and size.
+    unsafe {
+        Some(match call {
+            SetDebugLogging => fmi2SetDebugLogging(c, 0, 0, null()),
+            FreeInstance => {
+                fmi2FreeInstance(c);
+                return None;
+            }
+            SetupExperiment => fmi2SetupExperiment(c, 1, 1e-4, 0.0, 0, 0.0),
+            EnterInitializationMode => fmi2EnterInitializationMode(c),
+            ExitInitializationMode => fmi2ExitInitializationMode(c),
+            Terminate => fmi2Terminate(c),
+            Reset => fmi2Reset(c),
+            GetReal => fmi2GetReal(c, &real, 1, &mut r),
+            GetInteger => fmi2GetInteger(c, &int, 1, &mut i),
+            GetBoolean => fmi2GetBoolean(c, &boolean, 1, &mut b),
+            GetString => fmi2GetString(c, null(), 0, &mut s),
+            SetReal => fmi2SetReal(c, &real, 1, &0.0),
+            SetInteger => fmi2SetInteger(c, &int, 1, &10),
+            SetBoolean => fmi2SetBoolean(c, &boolean, 1, &FMI2_FALSE),
+            SetString => fmi2SetString(c, null(), 0, &s),
+            GetFmuState => fmi2GetFMUstate(c, &mut fmu_state),
+            SetFmuState => fmi2SetFMUstate(c, fmu_state),
+            FreeFmuState => fmi2FreeFMUstate(c, &mut fmu_state),
+            SerializedFmuStateSize => fmi2SerializedFMUstateSize(c, fmu_state, &mut size),
+            SerializeFmuState => {
+                fmi2SerializeFMUstate(c, fmu_state, bytes.as_mut_ptr(), bytes.len())
+            }
+            DeSerializeFmuState => {
+                fmi2DeSerializeFMUstate(c, bytes.as_ptr(), bytes.len(), &mut fmu_state)
+            }
+            GetDirectionalDerivative => {
+                let mut dv = 0.0;
+                fmi2GetDirectionalDerivative(c, &real, 1, &real, 1, &1.0, &mut dv)
+            }
+            SetRealInputDerivatives => fmi2SetRealInputDerivatives(c, &real, 1, &order, &0.0),
+            GetRealOutputDerivatives => fmi2GetRealOutputDerivatives(c, &real, 1, &order, &mut r),
+            DoStep => fmi2DoStep(c, 0.0, 1e-3, FMI2_TRUE),
+            CancelStep => fmi2CancelStep(c),
+            GetStatus => fmi2GetStatus(c, FMI2_DO_STEP_STATUS, &mut status),
+            GetRealStatus => fmi2GetRealStatus(c, FMI2_LAST_SUCCESSFUL_TIME, &mut r),
+            GetIntegerStatus => fmi2GetIntegerStatus(c, FMI2_DO_STEP_STATUS, &mut i),
+            GetBooleanStatus => fmi2GetBooleanStatus(c, FMI2_TERMINATED, &mut b),
+            GetStringStatus => fmi2GetStringStatus(c, FMI2_DO_STEP_STATUS, &mut s),
+        })
+    }
+}
+
+/// Value reference of the variable `name` (any type).
+pub fn vr_of(name: &str) -> u32 {
+    variable(name).vr
+}
+
+/// The variable `name` of the model description.
+pub fn variable(name: &str) -> &'static Variable {
+    VARIABLES.iter().find(|v| v.name == name).unwrap_or_else(|| panic!("no {name}"))
+}
+
+/// Variables a master may set: inputs and parameters.
+pub fn settable() -> impl Iterator<Item = &'static Variable> {
+    VARIABLES.iter().filter(|v| matches!(v.causality, Causality::Input | Causality::Parameter))
+}
+
+/// The value of any variable as `f64` (fmi2Get<type>), `None` on an error.
+pub fn get_any(s: &Slave, v: &Variable) -> Option<f64> {
+    let (mut r, mut i, mut b) = (f64::NAN, 0, 0);
+    // SAFETY: live instance, one-element arrays.
+    let (status, value) = unsafe {
+        match v.kind {
+            Kind::Real => (fmi2GetReal(s.c, &v.vr, 1, &mut r), r),
+            Kind::Integer => (fmi2GetInteger(s.c, &v.vr, 1, &mut i), f64::from(i)),
+            Kind::Boolean => (fmi2GetBoolean(s.c, &v.vr, 1, &mut b), f64::from(b)),
+        }
+    };
+    (status == OK).then_some(value)
+}
+
+/// Every Real output, asserting fmi2OK.
+pub fn outputs(s: &Slave) -> Vec<f64> {
+    let refs: Vec<u32> = VARIABLES
+        .iter()
+        .filter(|v| v.causality == Causality::Output && v.kind == Kind::Real)
+        .map(|v| v.vr)
+        .collect();
+    let mut values = vec![f64::NAN; refs.len()];
+    // SAFETY: live instance, arrays of refs.len() elements.
+    let status = unsafe { fmi2GetReal(s.c, refs.as_ptr(), refs.len(), values.as_mut_ptr()) };
+    assert_eq!(status, OK, "fmi2GetReal of all outputs: {:?}", problems(s));
+    values
+}
+
+/// All Real outputs are readable without NaN, or refused with fmi2Error and
+/// a message naming the undefined output: never NaN with fmi2OK.
+#[track_caller]
+pub fn assert_outputs_not_nan(s: &Slave, label: &str) {
+    let outputs = VARIABLES.iter().filter(|v| v.causality == Causality::Output);
+    for v in outputs {
+        let before = message_count(s);
+        match get_any(s, v) {
+            Some(x) => assert!(!x.is_nan(), "{label}: {} is NaN with fmi2OK", v.name),
+            None => {
+                let new = messages_since(s, before);
+                let words = [v.name, "is undefined (NaN)"];
+                assert!(words.iter().all(|w| new[0].1.contains(w)), "{label}: {new:?}");
+            }
+        }
+    }
+}
+
+/// (fmi2Terminated, fmi2LastSuccessfulTime), asserting fmi2OK.
+pub fn step_status(s: &Slave) -> (bool, f64) {
+    let (mut terminated, mut t) = (FMI2_FALSE, f64::NAN);
+    // SAFETY: live instance, valid out pointers.
+    unsafe {
+        assert_eq!(fmi2GetBooleanStatus(s.c, FMI2_TERMINATED, &mut terminated), OK);
+        assert_eq!(fmi2GetRealStatus(s.c, FMI2_LAST_SUCCESSFUL_TIME, &mut t), OK);
+    }
+    (terminated == FMI2_TRUE, t)
+}
+
+/// The reference run: 0.1 s of the default model at 1 ms steps; its outputs.
+pub fn normal_run(s: &Slave) -> Vec<f64> {
+    s.init(1e-4);
+    s.run(1e-3, 100);
+    let out = outputs(s);
+    // SAFETY: live instance.
+    assert_eq!(unsafe { fmi2Terminate(s.c) }, OK);
+    out
+}
+
+/// Outputs of [`normal_run`] on a fresh instance, computed once.
+pub fn reference_outputs() -> &'static [f64] {
+    static REFERENCE: std::sync::OnceLock<Vec<f64>> = std::sync::OnceLock::new();
+    REFERENCE.get_or_init(|| normal_run(&Slave::new()))
+}
+
+/// The instance is sound: fmi2Reset, then a full normal run that gives
+/// bit-identical outputs to a fresh instance's, without new problems.
+#[track_caller]
+pub fn assert_sound(s: &Slave) {
+    // SAFETY: live instance.
+    assert_eq!(unsafe { fmi2Reset(s.c) }, OK, "reset: {:?}", problems(s));
+    assert_eq!(state(s), ModelState::Instantiated);
+    let before = problems(s).len();
+    let out = normal_run(s);
+    assert_eq!(problems(s).len(), before, "new problems: {:?}", problems(s));
+    assert_eq!(out, reference_outputs(), "reset + run equals a fresh run");
+}
+
+/// Reports a suite's case count (shown with `--nocapture`).
+pub fn report(what: &str, cases: usize) {
+    println!("[abuse] {what}: {cases} cases");
+}

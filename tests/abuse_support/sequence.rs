@@ -1,0 +1,519 @@
+//! Random sequences of FMI calls with random arguments, decoded from a byte
+//! string, with the state machine table as the oracle. Shared by the
+//! deterministic driver `tests/abuse_sequences.rs` (bytes from a seeded PRNG)
+//! and the cargo-fuzz target `fuzz/fuzz_targets/api_sequence.rs` (bytes from
+//! libFuzzer); self-contained so that both can include it with `#[path]`.
+//!
+//! After every call it asserts: the status is an fmi2Status; a call the
+//! table forbids returns fmi2Error with the table's message and changes no
+//! state; every other non-OK status comes with a message of that status
+//! (when a logger exists); the instance's state is the one the table's
+//! transitions predict (a panic would show as the error state); values read
+//! with fmi2OK are never NaN; a discarded step sets fmi2Terminated.
+#![allow(dead_code)]
+
+use fibre_pendulum::fmi2::exports::*;
+use fibre_pendulum::fmi2::instance::Instance;
+use fibre_pendulum::fmi2::state_machine::{Call, ModelState};
+use fibre_pendulum::fmi2::types::*;
+use fibre_pendulum::model_description::{GUID, LOG_CATEGORIES, VARIABLES};
+use std::ffi::{c_char, c_void, CStr, CString};
+use std::ptr::{null, null_mut};
+use std::sync::Mutex;
+
+const OK: Fmi2Status = 0;
+const DISCARD: Fmi2Status = 2;
+const ERROR: Fmi2Status = 3;
+
+/// What one sequence did.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Stats {
+    pub calls: u64,
+    pub instances: u64,
+    pub ok: u64,
+    pub discards: u64,
+    pub errors: u64,
+}
+
+impl std::ops::AddAssign for Stats {
+    fn add_assign(&mut self, o: Self) {
+        self.calls += o.calls;
+        self.instances += o.instances;
+        self.ok += o.ok;
+        self.discards += o.discards;
+        self.errors += o.errors;
+    }
+}
+
+/// The bytes, read as decisions; zeros once exhausted.
+struct Input<'a> {
+    data: &'a [u8],
+    pos: usize,
+}
+
+impl Input<'_> {
+    fn exhausted(&self) -> bool {
+        self.pos >= self.data.len()
+    }
+
+    fn byte(&mut self) -> u8 {
+        let b = self.data.get(self.pos).copied().unwrap_or(0);
+        self.pos += 1;
+        b
+    }
+
+    fn pick<T: Copy>(&mut self, items: &[T]) -> T {
+        items[self.byte() as usize % items.len()]
+    }
+
+    fn bool(&mut self) -> bool {
+        self.byte() & 1 == 1
+    }
+
+    /// A real: mostly an interesting value, sometimes raw bits.
+    fn real(&mut self) -> f64 {
+        const INTERESTING: [f64; 24] = [
+            0.0,
+            -0.0,
+            1e-3,
+            0.01,
+            0.1,
+            1.0,
+            -1.0,
+            0.5,
+            0.75,
+            1.2,
+            5.0,
+            2.0,
+            1e-6,
+            1e4,
+            5e-324,
+            -5e-324,
+            f64::MIN_POSITIVE,
+            1e300,
+            -1e300,
+            f64::MAX,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            1e10,
+        ];
+        if self.byte() < 224 {
+            self.pick(&INTERESTING)
+        } else {
+            f64::from_le_bytes(std::array::from_fn(|_| self.byte()))
+        }
+    }
+}
+
+/// Messages of one instance's logger.
+#[derive(Default)]
+struct Recorder(Mutex<Vec<(Fmi2Status, String)>>);
+
+/// The logger: fixed arguments as a variadic function's on the 64-bit ABIs
+/// (see tests/common/mod.rs).
+extern "C" fn record(
+    env: *mut c_void,
+    _instance: *const c_char,
+    status: Fmi2Status,
+    _category: *const c_char,
+    message: *const c_char,
+) {
+    // SAFETY: env is the Recorder given at instantiation; message a C string.
+    let (log, message) = unsafe {
+        (&*(env as *const Recorder), CStr::from_ptr(message).to_string_lossy().replace("%%", "%"))
+    };
+    log.0.lock().unwrap().push((status, message));
+}
+
+fn logger() -> CallbackLogger {
+    // SAFETY: same fixed-argument ABI, as in tests/common/mod.rs.
+    Some(unsafe {
+        std::mem::transmute::<
+            extern "C" fn(*mut c_void, *const c_char, Fmi2Status, *const c_char, *const c_char),
+            unsafe extern "C" fn(
+                *mut c_void,
+                *const c_char,
+                Fmi2Status,
+                *const c_char,
+                *const c_char,
+                ...
+            ),
+        >(record)
+    })
+}
+
+/// One live instance and what the oracle expects of it.
+struct Slot {
+    c: Fmi2Component,
+    log: Box<Recorder>,
+    logged: bool,
+    expected: ModelState,
+}
+
+impl Slot {
+    fn state(&self) -> ModelState {
+        // SAFETY: `c` is a live instance created by fmi2Instantiate.
+        unsafe { (*self.c.cast::<Instance>()).state }
+    }
+
+    fn last_message(&self) -> Option<(Fmi2Status, String)> {
+        self.log.0.lock().unwrap().last().cloned()
+    }
+
+    fn message_count(&self) -> usize {
+        self.log.0.lock().unwrap().len()
+    }
+
+    /// The FMU's time when it has one (stepComplete), else 0.
+    fn time(&self) -> f64 {
+        let mut t = 0.0;
+        if self.expected == ModelState::StepComplete {
+            // SAFETY: live instance, valid out pointer.
+            let status = unsafe { fmi2GetRealStatus(self.c, FMI2_LAST_SUCCESSFUL_TIME, &mut t) };
+            assert_eq!(status, OK);
+        }
+        t
+    }
+}
+
+/// A random sequence: decodes and runs calls until the bytes run out, then
+/// frees every instance.
+pub fn run(data: &[u8]) -> Stats {
+    let mut input = Input { data, pos: 0 };
+    let mut slots: Vec<Slot> = Vec::new();
+    let mut stats = Stats::default();
+    while !input.exhausted() {
+        step(&mut input, &mut slots, &mut stats);
+    }
+    for slot in slots {
+        // SAFETY: live instance, freed once.
+        unsafe { fmi2FreeInstance(slot.c) };
+    }
+    stats
+}
+
+/// Decodes and checks one call.
+fn step(input: &mut Input, slots: &mut Vec<Slot>, stats: &mut Stats) {
+    stats.calls += 1;
+    let op = input.byte() % 16;
+    if op == 0 || slots.is_empty() {
+        instantiate(input, slots, stats);
+        return;
+    }
+    let index = input.byte() as usize % slots.len();
+    if op == 1 {
+        let slot = slots.swap_remove(index);
+        // SAFETY: live instance, freed once.
+        unsafe { fmi2FreeInstance(slot.c) };
+        return;
+    }
+    if op == 2 {
+        // SAFETY: NULL is allowed for every instance function.
+        let status = unsafe {
+            fmi2FreeInstance(null_mut());
+            fmi2DoStep(null_mut(), 0.0, 1e-3, 1)
+        };
+        assert_eq!(status, ERROR);
+        return;
+    }
+    let slot = &mut slots[index];
+    let before = slot.message_count();
+    let (call, status) = call(input, slot, op);
+    check(slot, call, status, before, stats);
+}
+
+/// fmi2Instantiate with random arguments; checks NULL exactly when refused.
+fn instantiate(input: &mut Input, slots: &mut Vec<Slot>, stats: &mut Stats) {
+    let names: [Option<&[u8]>; 6] =
+        [Some(b"fuzz"), Some(b""), None, Some(b"\xff\xfe"), Some(b"%s%n"), Some(b"i")];
+    let guids: [Option<&[u8]>; 4] =
+        [Some(GUID.as_bytes()), None, Some(b"{}"), Some(GUID.as_bytes())];
+    let resources: [Option<&[u8]>; 4] =
+        [None, Some(b"file:///tmp/x"), Some(b"file:/x%20y/"), Some(b"")];
+    let (name, guid, res) = (input.pick(&names), input.pick(&guids), input.pick(&resources));
+    let fmu_type = input.pick(&[1, 1, 1, 0, 2, -1]);
+    let with_logger = input.byte() % 4 != 0;
+    let null_callbacks = input.byte() % 16 == 0;
+    let logging_on = input.pick(&[0, 1, 0, 5]);
+    let log = Box::new(Recorder::default());
+    let cb = CallbackFunctions {
+        logger: if with_logger { logger() } else { None },
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: &*log as *const Recorder as *mut c_void,
+    };
+    let c_strings = [name, guid, res].map(|s| s.map(|b| CString::new(b).unwrap()));
+    let p = |i: usize| c_strings[i].as_ref().map_or(null(), |s| s.as_ptr());
+    let functions: *const CallbackFunctions = if null_callbacks { null() } else { &cb };
+    // SAFETY: NULL or valid C strings; callbacks NULL or valid while the slot lives.
+    let c = unsafe { fmi2Instantiate(p(0), fmu_type, p(1), p(2), functions, 0, logging_on) };
+    let valid = name.is_some_and(|n| !n.is_empty())
+        && guid == Some(GUID.as_bytes())
+        && fmu_type == FMI2_CO_SIMULATION
+        && !null_callbacks;
+    assert_eq!(!c.is_null(), valid, "instantiated iff the arguments are valid");
+    if c.is_null() {
+        if with_logger && !null_callbacks {
+            let messages = log.0.lock().unwrap();
+            assert!(messages.last().is_some_and(|m| m.0 == ERROR), "refusal logged: {messages:?}");
+        }
+        return;
+    }
+    stats.instances += 1;
+    slots.push(Slot { c, log, logged: with_logger, expected: ModelState::Instantiated });
+    if slots.len() > 4 {
+        let slot = slots.remove(0);
+        // SAFETY: live instance, freed once.
+        unsafe { fmi2FreeInstance(slot.c) };
+    }
+}
+
+/// Value references: of every type, and unknown ones.
+fn value_references(input: &mut Input, n: usize) -> Vec<u32> {
+    (0..n)
+        .map(|_| {
+            if input.byte() < 240 {
+                VARIABLES[input.byte() as usize % VARIABLES.len()].vr
+            } else {
+                input.pick(&[999, u32::MAX, 1000, 121, 120])
+            }
+        })
+        .collect()
+}
+
+/// Makes one random call on `slot`.
+fn call(input: &mut Input, slot: &Slot, op: u8) -> (Call, Fmi2Status) {
+    let c = slot.c;
+    let nvr = input.pick(&[0usize, 1, 1, 2, 3, 4]);
+    let refs = value_references(input, nvr);
+    let null_vr = input.byte() % 16 == 0;
+    let null_values = input.byte() % 16 == 0;
+    let vr_ptr = if null_vr { null() } else { refs.as_ptr() };
+    // SAFETY: `c` is live; every non-NULL array holds `nvr` elements.
+    unsafe {
+        match op {
+            3 => {
+                let choices =
+                    [LOG_CATEGORIES[0], LOG_CATEGORIES[3], LOG_CATEGORIES[4], "bogus", ""];
+                let names: Vec<CString> = (0..input.pick(&[0usize, 1, 2, 3]))
+                    .map(|_| CString::new(input.pick(&choices)).unwrap())
+                    .collect();
+                let ptrs: Vec<*const c_char> = names.iter().map(|s| s.as_ptr()).collect();
+                let array = if null_vr { null() } else { ptrs.as_ptr() };
+                let on = input.pick(&[0, 1, 2]);
+                (Call::SetDebugLogging, fmi2SetDebugLogging(c, on, ptrs.len(), array))
+            }
+            4 => {
+                let (tol_defined, tol) = (input.pick(&[0, 1, 1]), input.real());
+                let start = if input.byte() < 200 { 0.0 } else { input.real() };
+                let (stop_defined, stop) = (input.pick(&[0, 0, 1]), input.real().abs());
+                (
+                    Call::SetupExperiment,
+                    fmi2SetupExperiment(c, tol_defined, tol, start, stop_defined, stop),
+                )
+            }
+            5 => (Call::EnterInitializationMode, fmi2EnterInitializationMode(c)),
+            6 => (Call::ExitInitializationMode, fmi2ExitInitializationMode(c)),
+            7 => (Call::Terminate, fmi2Terminate(c)),
+            8 => (Call::Reset, fmi2Reset(c)),
+            9 => get(input, c, &refs, vr_ptr, null_values),
+            10 | 11 => set(input, c, &refs, vr_ptr, null_values),
+            12 | 13 => {
+                let t = if input.byte() < 230 { slot.time() } else { input.real() };
+                let h =
+                    input.pick(&[1e-3, 1e-3, 0.01, 0.05, 2e-4, 0.0, -1e-3, f64::NAN, 5e-324, 1e-9]);
+                (Call::DoStep, fmi2DoStep(c, t, h, input.pick(&[0, 1])))
+            }
+            14 => status_call(input, c),
+            _ => unsupported(input, c),
+        }
+    }
+}
+
+/// One of the fmi2Get functions; checks that values read with fmi2OK are
+/// not NaN.
+///
+/// # Safety
+/// `c` is live; `vr` is NULL or holds `refs.len()` references.
+unsafe fn get(
+    input: &mut Input,
+    c: Fmi2Component,
+    refs: &[u32],
+    vr: *const u32,
+    no_values: bool,
+) -> (Call, Fmi2Status) {
+    let n = refs.len();
+    let (mut r, mut i, mut b) = (vec![0.0f64; n], vec![0; n], vec![0; n]);
+    let mut s = vec![null::<c_char>(); n];
+    let or_null = |p: *mut u8| if no_values { null_mut() } else { p };
+    // SAFETY: by the function's contract; value arrays hold `n` elements.
+    unsafe {
+        match input.byte() % 4 {
+            0 => {
+                let status = fmi2GetReal(c, vr, n, or_null(r.as_mut_ptr().cast()).cast());
+                if status == OK && !no_values {
+                    assert!(r.iter().all(|x| !x.is_nan()), "NaN with fmi2OK: {refs:?} {r:?}");
+                }
+                (Call::GetReal, status)
+            }
+            1 => {
+                (Call::GetInteger, fmi2GetInteger(c, vr, n, or_null(i.as_mut_ptr().cast()).cast()))
+            }
+            2 => {
+                (Call::GetBoolean, fmi2GetBoolean(c, vr, n, or_null(b.as_mut_ptr().cast()).cast()))
+            }
+            _ => (Call::GetString, fmi2GetString(c, vr, n, or_null(s.as_mut_ptr().cast()).cast())),
+        }
+    }
+}
+
+/// One of the fmi2Set functions with random values.
+///
+/// # Safety
+/// `c` is live; `vr` is NULL or holds `refs.len()` references.
+unsafe fn set(
+    input: &mut Input,
+    c: Fmi2Component,
+    refs: &[u32],
+    vr: *const u32,
+    no_values: bool,
+) -> (Call, Fmi2Status) {
+    let n = refs.len();
+    let reals: Vec<f64> = (0..n).map(|_| input.real()).collect();
+    let ints: Vec<i32> = (0..n).map(|_| input.pick(&[0, 1, 2, 10, 50, 51, -1, i32::MAX])).collect();
+    let strings = vec![c"s".as_ptr(); n];
+    let p = |v: *const u8| if no_values { null() } else { v };
+    // SAFETY: by the function's contract; value arrays hold `n` elements.
+    unsafe {
+        match input.byte() % 4 {
+            0 => (Call::SetReal, fmi2SetReal(c, vr, n, p(reals.as_ptr().cast()).cast())),
+            1 => (Call::SetInteger, fmi2SetInteger(c, vr, n, p(ints.as_ptr().cast()).cast())),
+            2 => (Call::SetBoolean, fmi2SetBoolean(c, vr, n, p(ints.as_ptr().cast()).cast())),
+            _ => (Call::SetString, fmi2SetString(c, vr, n, p(strings.as_ptr().cast()).cast())),
+        }
+    }
+}
+
+/// One of the fmi2Get*Status functions with a random kind.
+///
+/// # Safety
+/// `c` is live.
+unsafe fn status_call(input: &mut Input, c: Fmi2Component) -> (Call, Fmi2Status) {
+    let kind = input.pick(&[0, 1, 2, 3, 4, -1]);
+    let no_out = input.byte() % 8 == 0;
+    let (mut s, mut r, mut i, mut b, mut st) = (0, 0.0, 0, 0, null::<c_char>());
+    // SAFETY: `c` is live; out pointers are NULL or point to locals.
+    unsafe {
+        match input.byte() % 5 {
+            0 => {
+                (Call::GetStatus, fmi2GetStatus(c, kind, if no_out { null_mut() } else { &mut s }))
+            }
+            1 => {
+                let status = fmi2GetRealStatus(c, kind, if no_out { null_mut() } else { &mut r });
+                if status == OK && !no_out {
+                    assert!(r.is_finite(), "fmi2LastSuccessfulTime = {r}");
+                }
+                (Call::GetRealStatus, status)
+            }
+            2 => (
+                Call::GetIntegerStatus,
+                fmi2GetIntegerStatus(c, kind, if no_out { null_mut() } else { &mut i }),
+            ),
+            3 => (
+                Call::GetBooleanStatus,
+                fmi2GetBooleanStatus(c, kind, if no_out { null_mut() } else { &mut b }),
+            ),
+            _ => (
+                Call::GetStringStatus,
+                fmi2GetStringStatus(c, kind, if no_out { null_mut() } else { &mut st }),
+            ),
+        }
+    }
+}
+
+/// One of the functions of the capabilities the FMU does not provide (and
+/// fmi2CancelStep), with random pointers.
+///
+/// # Safety
+/// `c` is live.
+unsafe fn unsupported(input: &mut Input, c: Fmi2Component) -> (Call, Fmi2Status) {
+    let mut state: Fmi2FmuState = null_mut();
+    let (mut size, mut bytes, mut out) = (0usize, [0 as Fmi2Byte; 64], 0.0);
+    let n = input.pick(&[0usize, 1, 64]);
+    let (vr, order, value) = (0u32, 1, 0.0);
+    // SAFETY: `c` is live; every pointer points to a local of the right size.
+    unsafe {
+        match input.byte() % 10 {
+            0 => (Call::GetFmuState, fmi2GetFMUstate(c, &mut state)),
+            1 => (Call::SetFmuState, fmi2SetFMUstate(c, state)),
+            2 => (Call::FreeFmuState, fmi2FreeFMUstate(c, &mut state)),
+            3 => (Call::SerializedFmuStateSize, fmi2SerializedFMUstateSize(c, state, &mut size)),
+            4 => (Call::SerializeFmuState, fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr(), n)),
+            5 => (
+                Call::DeSerializeFmuState,
+                fmi2DeSerializeFMUstate(c, bytes.as_ptr(), n, &mut state),
+            ),
+            6 => (
+                Call::GetDirectionalDerivative,
+                fmi2GetDirectionalDerivative(c, &vr, 1, &vr, 1, &value, &mut out),
+            ),
+            7 => (
+                Call::SetRealInputDerivatives,
+                fmi2SetRealInputDerivatives(c, &vr, 1, &order, &value),
+            ),
+            8 => (
+                Call::GetRealOutputDerivatives,
+                fmi2GetRealOutputDerivatives(c, &vr, 1, &order, &mut out),
+            ),
+            _ => (Call::CancelStep, fmi2CancelStep(c)),
+        }
+    }
+}
+
+/// The oracle: checks the outcome of `call` and moves the expected state.
+fn check(slot: &mut Slot, call: Call, status: Fmi2Status, before: usize, stats: &mut Stats) {
+    assert!((0..=4).contains(&status), "{} returned {status}", call.name());
+    match status {
+        OK => stats.ok += 1,
+        DISCARD => stats.discards += 1,
+        _ => stats.errors += 1,
+    }
+    let last = slot.last_message();
+    let new_message = slot.message_count() > before;
+    if let Err(message) = call.check(slot.expected) {
+        assert_eq!(status, ERROR, "{} in {}", call.name(), slot.expected.name());
+        if slot.logged {
+            assert_eq!(last.map(|m| m.1), Some(message));
+        }
+        assert_eq!(slot.state(), slot.expected, "a refused call changes no state");
+        return;
+    }
+    if status != OK && slot.logged {
+        let last = last.as_ref().filter(|_| new_message);
+        assert!(
+            last.is_some_and(|m| m.0 == status),
+            "{}: {status} without its message",
+            call.name()
+        );
+    }
+    if let Some((_, m)) = &last {
+        assert!(!(new_message && m.contains("internal error")), "a panic inside the FMU: {m}");
+    }
+    slot.expected = match (call, status) {
+        (Call::EnterInitializationMode, OK) => ModelState::InitializationMode,
+        (Call::ExitInitializationMode, OK) | (Call::DoStep, OK) => ModelState::StepComplete,
+        (Call::DoStep, DISCARD) => ModelState::StepFailed,
+        (Call::Terminate, OK) => ModelState::Terminated,
+        (Call::Reset, OK) => ModelState::Instantiated,
+        _ => slot.expected,
+    };
+    assert_eq!(slot.state(), slot.expected, "after {} -> {status}", call.name());
+    if (call, status) == (Call::DoStep, DISCARD) {
+        let mut terminated = FMI2_FALSE;
+        // SAFETY: live instance, valid out pointer.
+        assert_eq!(unsafe { fmi2GetBooleanStatus(slot.c, FMI2_TERMINATED, &mut terminated) }, OK);
+        assert_eq!(terminated, FMI2_TRUE, "a discard sets fmi2Terminated");
+    }
+}
