@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Runs the C-boundary workload of tests/abuse_resources.rs (the test
+# `valgrind_workload`: instantiate/free cycles, refused instantiations with
+# NULL and non-UTF-8 arguments, rejected calls, a discarded step, reset, a
+# normal run, one dlopen/dlclose of the built library) under valgrind
+# memcheck. Fails on any memcheck error or definite/indirect leak, except the
+# known defects listed (with their fix) in tests/valgrind.supp.
+# Skips (exit 0) when valgrind is not installed. Uses $CARGO_TARGET_DIR if set.
+set -euo pipefail
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$ROOT"
+
+if ! command -v valgrind >/dev/null 2>&1; then
+    echo "valgrind not installed: memcheck run skipped"
+    exit 0
+fi
+
+# The test binary (built by `cargo test --release` before; cheap if so).
+BIN="$(cargo test --release --test abuse_resources --no-run --message-format=json 2>/dev/null |
+    grep -o '"executable":"[^"]*abuse_resources[^"]*"' | tail -n1 | sed 's/^"executable":"//; s/"$//')"
+if [ -z "$BIN" ] || [ ! -x "$BIN" ]; then
+    echo "tests/valgrind.sh: cannot locate the abuse_resources test binary" >&2
+    exit 1
+fi
+
+LOG="$(mktemp)"
+trap 'rm -f "$LOG"' EXIT
+status=0
+# --keep-debuginfo: the library is unloaded before the leak check, and its
+# frames are needed in reports and by the suppressions of known defects.
+valgrind --tool=memcheck --error-exitcode=97 --leak-check=full --keep-debuginfo=yes \
+    --suppressions="$ROOT/tests/valgrind.supp" \
+    --errors-for-leak-kinds=definite,indirect --show-leak-kinds=definite,indirect \
+    --log-file="$LOG" "$BIN" --exact valgrind_workload --test-threads=1 || status=$?
+grep -E "ERROR SUMMARY|definitely lost|indirectly lost|possibly lost|All heap blocks" "$LOG" || true
+if [ "$status" -ne 0 ]; then
+    cat "$LOG" >&2
+    echo "tests/valgrind.sh: memcheck found problems (exit $status)" >&2
+    exit 1
+fi
+echo "valgrind memcheck: no errors, no leaks (known defects suppressed: tests/valgrind.supp)"
