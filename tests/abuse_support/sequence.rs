@@ -219,8 +219,11 @@ fn step(input: &mut Input, slots: &mut Vec<Slot>, stats: &mut Stats) {
     }
     let slot = &mut slots[index];
     let before = slot.message_count();
-    let (call, status) = call(input, slot, op);
+    let (call, status, null_arrays) = call(input, slot, op);
     check(slot, call, status, before, stats);
+    if null_arrays && call.check(slot.expected).is_ok() {
+        assert_eq!(status, ERROR, "{}: NULL array with n > 0 accepted", call.name());
+    }
 }
 
 /// fmi2Instantiate with random arguments; checks NULL exactly when refused.
@@ -283,16 +286,18 @@ fn value_references(input: &mut Input, n: usize) -> Vec<u32> {
         .collect()
 }
 
-/// Makes one random call on `slot`.
-fn call(input: &mut Input, slot: &Slot, op: u8) -> (Call, Fmi2Status) {
+/// Makes one random call on `slot`; also whether it passed a NULL array with
+/// a positive length (which must be refused).
+fn call(input: &mut Input, slot: &Slot, op: u8) -> (Call, Fmi2Status, bool) {
     let c = slot.c;
     let nvr = input.pick(&[0usize, 1, 1, 2, 3, 4]);
     let refs = value_references(input, nvr);
     let null_vr = input.byte() % 16 == 0;
     let null_values = input.byte() % 16 == 0;
     let vr_ptr = if null_vr { null() } else { refs.as_ptr() };
+    let null_arrays = nvr > 0 && (null_vr || null_values) && matches!(op, 9..=11);
     // SAFETY: `c` is live; every non-NULL array holds `nvr` elements.
-    unsafe {
+    let (call, status) = unsafe {
         match op {
             3 => {
                 let choices =
@@ -303,7 +308,8 @@ fn call(input: &mut Input, slot: &Slot, op: u8) -> (Call, Fmi2Status) {
                 let ptrs: Vec<*const c_char> = names.iter().map(|s| s.as_ptr()).collect();
                 let array = if null_vr { null() } else { ptrs.as_ptr() };
                 let on = input.pick(&[0, 1, 2]);
-                (Call::SetDebugLogging, fmi2SetDebugLogging(c, on, ptrs.len(), array))
+                let status = fmi2SetDebugLogging(c, on, ptrs.len(), array);
+                return (Call::SetDebugLogging, status, null_vr && !ptrs.is_empty());
             }
             4 => {
                 let (tol_defined, tol) = (input.pick(&[0, 1, 1]), input.real());
@@ -329,7 +335,8 @@ fn call(input: &mut Input, slot: &Slot, op: u8) -> (Call, Fmi2Status) {
             14 => status_call(input, c),
             _ => unsupported(input, c),
         }
-    }
+    };
+    (call, status, null_arrays)
 }
 
 /// One of the fmi2Get functions; checks that values read with fmi2OK are
