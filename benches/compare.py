@@ -79,6 +79,7 @@ class Run:
     """One timed run of one peer."""
 
     wall: float  # the timed part [s]
+    cpu: float  # CPU time of the process in the timed part [s]
     phi: np.ndarray = field(repr=False)
     rhs_evals: int | None = None
     total: float | None = None  # incl. load/instantiate/free (FMU)
@@ -89,12 +90,26 @@ class Summary:
     peer: str
     repeats: int
     wall_median: float
+    cpu_median: float
     wall_min: float
     wall_max: float
     total_median: float | None
     max_phi: float
     rhs_evals: int | None
     phi: np.ndarray = field(repr=False)
+
+
+class Timer:
+    """Wall and process CPU time between start() and stop(): on a shared
+    machine the CPU time shows how much of the wall time was waiting."""
+
+    def start(self) -> Timer:
+        self._wall, self._cpu = time.perf_counter(), time.process_time()
+        return self
+
+    def stop(self) -> None:
+        self.wall = time.perf_counter() - self._wall
+        self.cpu = time.process_time() - self._cpu
 
 
 # ---------------------------------------------------------------- FMU
@@ -163,7 +178,7 @@ class FmuRunner:
         value = (c_double * 1)()
         steps = round(case.t_end / case.step)
         phi = np.empty(steps + 1)
-        sim_start = time.perf_counter()
+        timer = Timer().start()
         fmu.setupExperiment(tolerance=case.tol, startTime=0.0)
         fmu.enterInitializationMode()
         fmu.exitInitializationMode()
@@ -173,11 +188,11 @@ class FmuRunner:
             fmu.fmi2DoStep(fmu.component, k * case.step, case.step, 1)
             fmu.fmi2GetReal(fmu.component, vr, 1, value)
             phi[k + 1] = value[0]
-        wall = time.perf_counter() - sim_start
+        timer.stop()
         fmu.terminate()
         fmu.freeInstance()
         total = time.perf_counter() - start
-        return Run(wall=wall, phi=phi, rhs_evals=self.rhs_evals(), total=total)
+        return Run(timer.wall, timer.cpu, phi, rhs_evals=self.rhs_evals(), total=total)
 
 
 # ---------------------------------------------------------------- scipy LSODA
@@ -186,7 +201,7 @@ class FmuRunner:
 def run_lsoda(case: Case) -> Run:
     model = ref.PointMassModel(case.params)
     t_eval = case.t_eval
-    start = time.perf_counter()
+    timer = Timer().start()
     sol = solve_ivp(
         model.rhs,
         (0.0, t_eval[-1]),
@@ -196,10 +211,10 @@ def run_lsoda(case: Case) -> Run:
         rtol=case.tol,
         atol=case.tol,
     )
-    wall = time.perf_counter() - start
+    timer.stop()
     if sol.status != 0:
         raise RuntimeError(f"LSODA failed: {sol.message}")
-    return Run(wall=wall, phi=sol.y[4 * case.n_masses], rhs_evals=int(sol.nfev))
+    return Run(timer.wall, timer.cpu, sol.y[4 * case.n_masses], rhs_evals=int(sol.nfev))
 
 
 # ---------------------------------------------------------------- CVODE
@@ -242,12 +257,13 @@ def run_cvode(case: Case) -> Run:
     values = pmn.pack_params(case.params)
     solver = cvode_solver(case, values)
     y0 = ref.PointMassModel(case.params).initial_state()
-    start = time.perf_counter()
+    timer = Timer().start()
     sol = solver.solve(case.t_eval, y0)
-    wall = time.perf_counter() - start
+    timer.stop()
     if not sol.success:
         raise RuntimeError(f"CVODE failed: {sol.message}")
-    return Run(wall=wall, phi=sol.y[:, 4 * case.n_masses], rhs_evals=int(values[pmn.P_CALLS]))
+    phi = sol.y[:, 4 * case.n_masses]
+    return Run(timer.wall, timer.cpu, phi, rhs_evals=int(values[pmn.P_CALLS]))
 
 
 # ---------------------------------------------------------------- driver
@@ -264,6 +280,7 @@ def summarize(peer: str, runs: list[Run]) -> Summary:
         peer=peer,
         repeats=len(runs),
         wall_median=statistics.median(walls),
+        cpu_median=statistics.median(r.cpu for r in runs),
         wall_min=min(walls),
         wall_max=max(walls),
         total_median=statistics.median(totals) if totals else None,
@@ -305,11 +322,11 @@ def table(rows: list[Summary], case: Case, converged: np.ndarray | None) -> str:
     fmu = next((r for r in rows if r.peer == "fmu"), None)
     yardstick = "converged" if converged is not None else "FMU"
     lines = [
-        "| peer | wall median [s] | min-max [s] | N | max phi [rad] | "
+        "| peer | wall median [s] | CPU median [s] | wall min-max [s] | N | max phi [rad] | "
         "max phi - FMU [rad] | max phi - converged [rad] | "
         f"max abs(phi - {yardstick}), t <= {min(EARLY, case.t_end):g} s [rad] | "
         "RHS evals | peer / FMU time |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         wall = f"{r.wall_median:.4g}"
@@ -325,7 +342,8 @@ def table(rows: list[Summary], case: Case, converged: np.ndarray | None) -> str:
         ratio = f"{r.wall_median / fmu.wall_median:.1f}x" if other else "1"
         evals = f"{r.rhs_evals:,}" if r.rhs_evals is not None else "-"
         lines.append(
-            f"| {LABELS[r.peer]} | {wall} | {r.wall_min:.4g}-{r.wall_max:.4g} | "
+            f"| {LABELS[r.peer]} | {wall} | {r.cpu_median:.4g} | "
+            f"{r.wall_min:.4g}-{r.wall_max:.4g} | "
             f"{r.repeats} | {r.max_phi:.6f} | {diff} | {conv} | {early} | {evals} | {ratio} |"
         )
     return "\n".join(lines)

@@ -54,8 +54,8 @@ def test_quick_option_shortens_the_run():
 def test_table_has_one_row_per_peer_and_ratios_to_the_fmu():
     phi = np.zeros(3)
     rows = [
-        compare.Summary("fmu", 3, 1.0, 0.9, 1.1, 1.2, 0.35, 100, phi),
-        compare.Summary("cvode", 3, 4.0, 3.9, 4.1, None, 0.34, 50, phi),
+        compare.Summary("fmu", 3, 1.0, 1.0, 0.9, 1.1, 1.2, 0.35, 100, phi),
+        compare.Summary("cvode", 3, 4.0, 4.0, 3.9, 4.1, None, 0.34, 50, phi),
     ]
     text = compare.table(rows, compare.Case(), converged=np.array([0.0, 0.352, 0.0]))
     lines = text.splitlines()
