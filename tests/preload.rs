@@ -37,7 +37,13 @@ fn flips(f_pre: f64, f_pre_paper: f64, f: f64) -> bool {
 fn quoted_1099_n_flips_the_pendulum_at_every_frequency() {
     // Paper: "at 1 099 N ... greater than 90 degrees independently of
     // excitation frequency (0.1 Hz to 200 Hz)": 11 x 1099 N = 12 089 N of
-    // tension, beyond the stability limit.
+    // tension, beyond the stability limit. It is also beyond k_v l_eq =
+    // 11 694 N: each segment would be shortened by 0.133 m, more than its
+    // 0.129 m, so the FMU rejects the value; the law of eq. 2 continued to a
+    // negative rest length (what the paper's model must have used) is run here
+    // through the library directly.
+    let p = Parameters { f_pre_paper: 1099.0, ..Parameters::default() };
+    assert!(p.check().unwrap_err().contains("zero or negative length"));
     for f in [0.1, 2.0, 5.0, 40.0, 200.0] {
         assert!(flips(0.0, 1099.0, f), "f = {f} Hz");
     }
@@ -49,9 +55,11 @@ fn quoted_1099_n_flips_the_pendulum_at_every_frequency() {
 
 #[test]
 fn quoted_1033_n_flips_only_at_low_frequencies() {
-    // Paper: at 1 033 N beyond 90 degrees for 0.1-2.6 Hz. Measured on a
-    // 0.5 Hz grid: flips at 0.5-2.5 Hz, 66.6 deg at 2.5 ... 50 deg at 3 Hz.
-    for f in [0.5, 1.5, 2.5] {
+    // Paper: at 1 033 N beyond 90 degrees for 0.1-2.6 Hz. Measured: flips
+    // at 0.1, 0.27 and on a 0.5 Hz grid at 0.5-2.5 Hz; 50 deg at 3 Hz. The
+    // segments' rest length is then 4 mm of their 129 mm.
+    assert!(Parameters { f_pre_paper: 1033.0, ..Parameters::default() }.check().is_ok());
+    for f in [0.1, 0.5, 1.5, 2.5] {
         assert!(flips(0.0, 1033.0, f), "f = {f} Hz");
     }
     for f in [3.0, 5.0] {
