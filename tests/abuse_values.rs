@@ -455,7 +455,8 @@ fn try_extreme(v: &Variable, value: f64, target: ModelState, outcomes: &mut Outc
         if status != OK {
             // Refused in relation to other parameters: the message says which.
             assert_eq!(status, ERROR, "{label}");
-            assert!(!problems(&s).is_empty(), "{label}: refused without a message");
+            let last = problems(&s).pop().expect("refused with a message").1;
+            assert!(!last.contains("internal error"), "{label}: a panic: {last}");
             outcomes.refused_at_init += 1;
             return;
         }

@@ -128,6 +128,8 @@ pub fn assert_rejected(
     for w in words {
         assert!(new[0].1.contains(w), "message {:?} should contain {w:?}", new[0].1);
     }
+    let expected_panic = words.contains(&"internal error");
+    assert!(expected_panic || !new[0].1.contains("internal error"), "a panic: {:?}", new[0].1);
 }
 
 /// Setup with tolerance 1e-4 from 0 s without a stop time.
