@@ -15,7 +15,9 @@ use crate::values::Values;
 pub fn step_budget(span: f64) -> u64 {
     const BASE: f64 = 2e5;
     const PER_SECOND: f64 = 2e6;
-    (BASE + PER_SECOND * span.max(0.0)).min(1e12) as u64
+    /// At most a minute or so of computation, whatever span is asked for.
+    const CAP: f64 = 5e7;
+    (BASE + PER_SECOND * span.max(0.0)).min(CAP) as u64
 }
 
 /// The model, the excitation and the branches of eq. 2 form the ODE the
@@ -52,6 +54,8 @@ pub struct Simulation {
     taut: Vec<bool>,
     /// Switching functions (segment elongations), scratch.
     elongation: Vec<f64>,
+    /// Where the fibre point outputs go.
+    point_outputs: Vec<FibrePointOutput>,
     solver: Dopri5,
 }
 
@@ -63,7 +67,8 @@ impl Simulation {
         let solver = Dopri5::new(y.len(), Tolerance::uniform(tolerance));
         let switches = model.switch_count();
         let (taut, elongation) = (vec![false; switches], vec![0.0; switches]);
-        Self { model, excitation, t: t_start, y, taut, elongation, solver }
+        let point_outputs = fibre_point_outputs();
+        Self { model, excitation, t: t_start, y, taut, elongation, point_outputs, solver }
     }
 
     /// Current time [s].
@@ -107,7 +112,15 @@ impl Simulation {
             );
             let rhs = Rhs { model: &self.model, excitation: &self.excitation, taut: &self.taut };
             let before = self.solver.stats();
-            let outcome = self.solver.integrate(&rhs, &mut self.t, &mut self.y, t_end, budget)?;
+            let outcome = self
+                .solver
+                .integrate(&rhs, &mut self.t, &mut self.y, t_end, budget)
+                .map_err(|e| match e {
+                    SolverError::TooManySteps { t, .. } => {
+                        SolverError::TooManySteps { t, steps: total }
+                    }
+                    other => other,
+                })?;
             let after = self.solver.stats();
             budget = budget.saturating_sub(
                 after.accepted + after.rejected - before.accepted - before.rejected,
@@ -143,7 +156,7 @@ impl Simulation {
         ] {
             values.set_real(vr, value);
         }
-        for p in fibre_point_outputs() {
+        for p in &self.point_outputs {
             let point = self.model.fibre_point(exc, t, y, p.fibre, p.i);
             values.set_at(p.slot, point[p.axis]);
         }
@@ -151,6 +164,7 @@ impl Simulation {
 }
 
 /// An output `fibre<f>.<x|y>[i]` and where its value goes.
+#[derive(Clone, Debug, PartialEq)]
 struct FibrePointOutput {
     slot: usize,
     fibre: usize,
@@ -158,24 +172,22 @@ struct FibrePointOutput {
     i: usize,
 }
 
-/// The fibre point outputs of the model description, found by name once.
-fn fibre_point_outputs() -> &'static [FibrePointOutput] {
-    static OUTPUTS: std::sync::OnceLock<Vec<FibrePointOutput>> = std::sync::OnceLock::new();
-    OUTPUTS.get_or_init(|| {
-        let parse = |name: &str| -> Option<(usize, usize, usize)> {
-            let (fibre, rest) = name.strip_prefix("fibre")?.split_once('.')?;
-            let (axis, index) = rest.split_once('[')?;
-            let axis = ["x", "y"].iter().position(|a| *a == axis)?;
-            let i = index.strip_suffix(']')?.parse().ok()?;
-            Some((fibre.parse::<usize>().ok()?.checked_sub(1)?, axis, i))
-        };
-        (VARIABLES.iter().enumerate())
-            .filter_map(|(slot, v)| {
-                let (fibre, axis, i) = parse(v.name)?;
-                Some(FibrePointOutput { slot, fibre, axis, i })
-            })
-            .collect()
-    })
+/// The fibre point outputs of the model description, found by name (once
+/// per simulation: no global state, which would outlive an unloaded library).
+fn fibre_point_outputs() -> Vec<FibrePointOutput> {
+    let parse = |name: &str| -> Option<(usize, usize, usize)> {
+        let (fibre, rest) = name.strip_prefix("fibre")?.split_once('.')?;
+        let (axis, index) = rest.split_once('[')?;
+        let axis = ["x", "y"].iter().position(|a| *a == axis)?;
+        let i = index.strip_suffix(']')?.parse().ok()?;
+        Some((fibre.parse::<usize>().ok()?.checked_sub(1)?, axis, i))
+    };
+    (VARIABLES.iter().enumerate())
+        .filter_map(|(slot, v)| {
+            let (fibre, axis, i) = parse(v.name)?;
+            Some(FibrePointOutput { slot, fibre, axis, i })
+        })
+        .collect()
 }
 
 /// Writes the calculated parameters of `params`.

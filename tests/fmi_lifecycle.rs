@@ -225,3 +225,13 @@ fn debug_logging_follows_categories() {
     unsafe { assert_eq!(fmi2SetDebugLogging(s.c, 1, 1, bad.as_ptr()), ERROR) };
     assert!(s.last_message().contains("noSuchCategory"));
 }
+
+#[test]
+fn a_tiny_communication_step_does_not_spoil_the_next() {
+    // The solver's step proposal must not follow a step far below its own.
+    let s = Slave::new();
+    s.init(1e-4);
+    assert_eq!(s.step(0.0, 1e-300), OK);
+    assert_eq!(s.step(1e-300, 1e-3), OK, "{}", s.last_message());
+    assert!(s.get("phi").is_finite());
+}

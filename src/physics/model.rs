@@ -57,16 +57,17 @@ impl Layout {
     #[inline]
     pub fn mass(&self, fibre: usize, j: usize) -> usize {
         let (base, stride) = self.mass_base_stride(fibre);
-        base.wrapping_add_signed(stride * j as isize)
+        (base + stride * j as isize) as usize
     }
 
-    /// `mass(fibre, j) = base + stride·j`.
+    /// `mass(fibre, j) = base + stride·j` (`base` may be below zero: `j ≥ 1`).
     #[inline]
-    fn mass_base_stride(&self, fibre: usize) -> (usize, isize) {
+    fn mass_base_stride(&self, fibre: usize) -> (isize, isize) {
+        let n = self.n as isize;
         if fibre == 0 {
-            (4 * self.n, -4)
+            (4 * n, -4)
         } else {
-            (4 * self.n - 2, 4)
+            (4 * n - 2, 4)
         }
     }
 }
@@ -174,7 +175,7 @@ impl Model {
         let n = self.layout.n;
         let mut from = d;
         for j in 1..=n {
-            let o = base.wrapping_add_signed(stride * j as isize);
+            let o = (base + stride * j as isize) as usize;
             let m = &y[o..o + 4];
             let to = ([m[0], m[1]], [m[2], m[3]]);
             visit(j - 1, &Element::between(from.0, from.1, to.0, to.1));

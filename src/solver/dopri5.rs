@@ -136,7 +136,9 @@ impl Dopri5 {
         }
         sys.switches(*t, y, &mut self.g[0]);
         if self.h == 0.0 {
-            self.h = self.initial_step(sys, *t, y, t_end - *t);
+            // Not bounded by t_end − t: the last step is cut to fit anyway,
+            // and a tiny first interval must not leave a tiny proposal.
+            self.h = self.initial_step(sys, *t, y);
         }
         let mut attempts = 0;
         let mut last_rejected = false;
@@ -282,8 +284,8 @@ impl Dopri5 {
 
     /// Initial step size (Hairer et al., II.4): an explicit Euler step of a
     /// size derived from `|y|` and `|f|`, then the size that would make the
-    /// fifth-order error term match the tolerance. Bounded by `span`.
-    fn initial_step<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64], span: f64) -> f64 {
+    /// fifth-order error term match the tolerance.
+    fn initial_step<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64]) -> f64 {
         let tol = self.tol;
         let norm = |v: &[f64], y: &[f64]| {
             let s: f64 =
@@ -291,7 +293,7 @@ impl Dopri5 {
             (s / v.len() as f64).sqrt()
         };
         let (d0, d1) = (norm(y, y), norm(&self.k[0], y));
-        let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 }.min(span);
+        let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
         for (i, s) in self.stage.iter_mut().enumerate() {
             *s = y[i] + h0 * self.k[0][i];
         }
@@ -303,7 +305,7 @@ impl Dopri5 {
         let d2 = norm(&self.y_new, y) / h0;
         let h1 =
             if d1.max(d2) <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { (0.01 / d1.max(d2)).powf(0.2) };
-        (100.0 * h0).min(h1).min(span)
+        (100.0 * h0).min(h1)
     }
 }
 
