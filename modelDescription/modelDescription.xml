@@ -250,16 +250,19 @@
     <!-- 67 --><ScalarVariable name="clamp_force" valueReference="121" causality="parameter" variability="fixed"
       description="If true, a fibre (segment) force is clamped at zero where the damping term of eq. 2 would make it negative (push); false: eq. 2 as in the paper">
       <Boolean start="false"/></ScalarVariable>
-    <!-- 68 --><ScalarVariable name="l_eq" valueReference="200" causality="calculatedParameter" variability="fixed"
+    <!-- 68 --><ScalarVariable name="solver" valueReference="122" causality="parameter" variability="fixed"
+      description="Integration method: 0 automatic (the faster for the fibres' stiffness and the tolerance), 1 Dormand-Prince 5(4) (explicit), 2 Rodas4 (stiff, banded Jacobian)">
+      <Integer start="0" min="0" max="2"/></ScalarVariable>
+    <!-- 69 --><ScalarVariable name="l_eq" valueReference="200" causality="calculatedParameter" variability="fixed"
       description="Fibre length at the upright equilibrium, sqrt(a^2 + d^2)">
       <Real unit="m"/></ScalarVariable>
-    <!-- 69 --><ScalarVariable name="l_v0" valueReference="201" causality="calculatedParameter" variability="fixed"
+    <!-- 70 --><ScalarVariable name="l_v0" valueReference="201" causality="calculatedParameter" variability="fixed"
       description="Unstretched (free) length of each fibre, l_eq - F_pre/k_v">
       <Real unit="m"/></ScalarVariable>
-    <!-- 70 --><ScalarVariable name="f_natural" valueReference="202" causality="calculatedParameter" variability="fixed"
+    <!-- 71 --><ScalarVariable name="f_natural" valueReference="202" causality="calculatedParameter" variability="fixed"
       description="Natural frequency of the system linearized about the upright equilibrium (0 when that equilibrium is unstable)">
       <Real unit="Hz"/></ScalarVariable>
-    <!-- 71 --><ScalarVariable name="F_static" valueReference="203" causality="calculatedParameter" variability="fixed"
+    <!-- 72 --><ScalarVariable name="F_static" valueReference="203" causality="calculatedParameter" variability="fixed"
       description="Static tension of each fibre at the upright equilibrium, F_pre + (n_masses + 1)*F_pre_paper (fibre weight neglected)">
       <Real unit="N"/></ScalarVariable>
   </ModelVariables>
@@ -363,10 +366,10 @@
       <Unknown index="48"/>
       <Unknown index="49"/>
       <Unknown index="50"/>
-      <Unknown index="68" dependencies="52 53"/>
-      <Unknown index="69" dependencies="52 53 57 59 66 64"/>
-      <Unknown index="70" dependencies="51 52 53 54 55 56 57 59 66 64"/>
-      <Unknown index="71" dependencies="59 66 64"/>
+      <Unknown index="69" dependencies="52 53"/>
+      <Unknown index="70" dependencies="52 53 57 59 66 64"/>
+      <Unknown index="71" dependencies="51 52 53 54 55 56 57 59 66 64"/>
+      <Unknown index="72" dependencies="59 66 64"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

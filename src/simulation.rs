@@ -5,7 +5,7 @@ use crate::model_description::{vr, VARIABLES};
 use crate::physics::excitation::Excitation;
 use crate::physics::model::Model;
 use crate::physics::parameters::Parameters;
-use crate::solver::{Dopri5, OdeSystem, Outcome, SolverError, Stats, Tolerance};
+use crate::solver::{Banded, Dopri5, OdeSystem, Outcome, Rodas4, SolverError, Stats, Tolerance};
 use crate::values::Values;
 
 /// Budget of attempted solver steps for one call of [`Simulation::advance`]:
@@ -34,12 +34,127 @@ impl OdeSystem for Rhs<'_> {
         self.model.derivatives(self.excitation, t, y, self.taut, dy);
     }
 
+    fn bandwidth(&self) -> Option<(usize, usize)> {
+        Some(self.model.jacobian_bandwidth())
+    }
+
+    fn jacobian(&self, t: f64, y: &[f64], jac: &mut Banded) -> bool {
+        self.model.jacobian(self.excitation, t, y, self.taut, jac);
+        true
+    }
+
+    fn time_derivative(&self, t: f64, y: &[f64], ft: &mut [f64]) -> bool {
+        self.model.time_derivative(self.excitation, t, y, self.taut, ft);
+        true
+    }
+
+    fn velocity_of(&self, i: usize) -> Option<usize> {
+        self.model.velocity_of(i)
+    }
+
     fn switch_count(&self) -> usize {
         self.model.switch_count()
     }
 
     fn switches(&self, t: f64, y: &[f64], g: &mut [f64]) {
         self.model.switches(self.excitation, t, y, g);
+    }
+}
+
+/// Integration method, the `solver` parameter.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    /// The faster of the two for the fibres' stiffness and the tolerance.
+    Automatic,
+    /// Dormand–Prince 5(4): explicit, cheap steps, bounded by stability.
+    Explicit,
+    /// Rodas4 with the banded Jacobian: L-stable, steps bounded by accuracy.
+    Stiff,
+}
+
+impl Method {
+    /// From the value of the `solver` parameter (0, 1, 2).
+    pub fn from_parameter(value: i64) -> Self {
+        match value {
+            1 => Method::Explicit,
+            2 => Method::Stiff,
+            _ => Method::Automatic,
+        }
+    }
+
+    /// The method [`Method::Automatic`] stands for.
+    ///
+    /// An explicit method's step is bounded by `~3.3/λ` with `λ` the largest
+    /// eigenvalue magnitude of the chain: `4 b_s/m_p` for the overdamped
+    /// axial mode of the segments (damping `b_s = (n+1) b_v`, masses
+    /// `m_p = m_v/n`), or `2 sqrt(k_s/m_p)` for an undamped one. Rodas4's
+    /// step follows the tolerance. Measured crossover (default case, 10 s):
+    /// n = 16 at tol 1e-4 (`λ ≈ 2.5e5 s⁻¹`), 25 at 1e-5, 45 at 1e-6, i.e. a
+    /// threshold growing like `tol^−0.45`.
+    pub fn resolve(self, p: &Parameters, tolerance: f64) -> Method {
+        if self != Method::Automatic {
+            return self;
+        }
+        if p.n_masses == 0 {
+            return Method::Explicit;
+        }
+        let segments = p.segments() as f64;
+        let m_p = p.m_v / p.n_masses as f64;
+        let lambda = (4.0 * segments * p.b_v / m_p).max(2.0 * (segments * p.k_v / m_p).sqrt());
+        let threshold = 2.5e5 * (1e-4 / tolerance).powf(0.45);
+        if lambda > threshold {
+            Method::Stiff
+        } else {
+            Method::Explicit
+        }
+    }
+
+    /// Name for messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Automatic => "automatic",
+            Method::Explicit => "Dormand-Prince 5(4)",
+            Method::Stiff => "Rodas4 (banded Jacobian)",
+        }
+    }
+}
+
+/// The integrator of a simulation: one of the two one-step methods. One per
+/// simulation, so the size difference of the variants does not matter.
+#[derive(Clone, Debug, PartialEq)]
+#[allow(clippy::large_enum_variant)]
+enum Integrator {
+    Explicit(Dopri5),
+    Stiff(Rodas4),
+}
+
+impl Integrator {
+    fn integrate<S: OdeSystem>(
+        &mut self,
+        sys: &S,
+        t: &mut f64,
+        y: &mut [f64],
+        t_end: f64,
+        max_steps: u64,
+    ) -> Result<Outcome, SolverError> {
+        match self {
+            Integrator::Explicit(s) => s.integrate(sys, t, y, t_end, max_steps),
+            Integrator::Stiff(s) => s.integrate(sys, t, y, t_end, max_steps),
+        }
+    }
+
+    fn stats(&self) -> Stats {
+        match self {
+            Integrator::Explicit(s) => s.stats(),
+            Integrator::Stiff(s) => s.stats(),
+        }
+    }
+
+    fn restart(&mut self) {
+        match self {
+            Integrator::Explicit(s) => s.restart(),
+            Integrator::Stiff(s) => s.restart(),
+        }
     }
 }
 
@@ -56,19 +171,39 @@ pub struct Simulation {
     elongation: Vec<f64>,
     /// Where the fibre point outputs go.
     point_outputs: Vec<FibrePointOutput>,
-    solver: Dopri5,
+    solver: Integrator,
+    method: Method,
 }
 
 impl Simulation {
-    /// Starts at `t_start` from the initial state of `params`.
-    pub fn new(params: &Parameters, excitation: Excitation, tolerance: f64, t_start: f64) -> Self {
+    /// Starts at `t_start` from the initial state of `params`, integrating
+    /// with `method` (resolved for the parameters and the tolerance).
+    pub fn new(
+        params: &Parameters,
+        excitation: Excitation,
+        tolerance: f64,
+        t_start: f64,
+        method: Method,
+    ) -> Self {
         let model = Model::new(params);
         let y = model.initial_state(&excitation, t_start);
-        let solver = Dopri5::new(y.len(), Tolerance::uniform(tolerance));
+        let tol = Tolerance::uniform(tolerance);
+        let method = method.resolve(params, tolerance);
+        let solver = match method {
+            Method::Stiff => {
+                Integrator::Stiff(Rodas4::new(y.len(), tol, model.jacobian_bandwidth()))
+            }
+            _ => Integrator::Explicit(Dopri5::new(y.len(), tol)),
+        };
         let switches = model.switch_count();
         let (taut, elongation) = (vec![false; switches], vec![0.0; switches]);
         let point_outputs = fibre_point_outputs();
-        Self { model, excitation, t: t_start, y, taut, elongation, point_outputs, solver }
+        Self { model, excitation, t: t_start, y, taut, elongation, point_outputs, solver, method }
+    }
+
+    /// The integration method in use.
+    pub fn method(&self) -> Method {
+        self.method
     }
 
     /// Current time [s].
@@ -208,7 +343,7 @@ mod tests {
         for n in [0, 3, 10] {
             let p = Parameters { b_v: 0.0, phi_start: 0.05, n_masses: n, ..Parameters::default() };
             let exc = Excitation { x0: 0.0, f: 5.0, ..Default::default() };
-            let mut sim = Simulation::new(&p, exc, 1e-9, 0.0);
+            let mut sim = Simulation::new(&p, exc, 1e-9, 0.0, Method::Explicit);
             let e0 = sim.energy();
             let mut worst: f64 = 0.0;
             for i in 1..=50 {
@@ -230,7 +365,7 @@ mod tests {
         // 2.9e-5 at 1e-4), here 3e-6.
         let p = Parameters { phi_start: 1e-5, n_masses: 0, ..Parameters::default() };
         let exc = Excitation { x0: 0.0, f: 5.0, ..Default::default() };
-        let mut sim = Simulation::new(&p, exc, 1e-12, 0.0);
+        let mut sim = Simulation::new(&p, exc, 1e-12, 0.0, Method::Explicit);
         // Time the upward zero crossings of ω over 20 periods.
         let (dt, mut crossings) = (1e-4, Vec::new());
         let mut prev = sim.state()[1];
@@ -253,6 +388,38 @@ mod tests {
     }
 
     #[test]
+    fn automatic_method_follows_the_chain_stiffness() {
+        let auto = |n_masses, m_v, tol| {
+            Method::Automatic.resolve(&Parameters { n_masses, m_v, ..Parameters::default() }, tol)
+        };
+        assert_eq!(auto(0, 0.017783, 1e-4), Method::Explicit);
+        assert_eq!(auto(10, 0.017783, 1e-4), Method::Explicit, "the default case");
+        assert_eq!(auto(40, 0.017783, 1e-4), Method::Stiff);
+        assert_eq!(auto(10, 0.003846, 1e-4), Method::Stiff, "carbon fibres are 4.6x stiffer");
+        assert_eq!(auto(40, 0.017783, 1e-6), Method::Explicit, "Rodas4's steps grow with accuracy");
+        assert_eq!(Method::Stiff.resolve(&Parameters::default(), 1e-4), Method::Stiff);
+    }
+
+    #[test]
+    fn explicit_and_stiff_methods_agree_on_the_default_case() {
+        // 1 s of the default case at tol 1e-7: the two methods' differences
+        // in φ stay within a few 1e-7 rad (measured 6e-8).
+        let p = Parameters::default();
+        let exc = Excitation { x0: p.x0, f: p.f, ..Default::default() };
+        let mut sims =
+            [Method::Explicit, Method::Stiff].map(|m| Simulation::new(&p, exc, 1e-7, 0.0, m));
+        let pend = 4 * p.n_masses;
+        let mut worst: f64 = 0.0;
+        for i in 1..=100 {
+            for sim in &mut sims {
+                sim.advance(i as f64 * 0.01).unwrap();
+            }
+            worst = worst.max((sims[0].state()[pend] - sims[1].state()[pend]).abs());
+        }
+        assert!(worst < 1e-6, "max |Δφ| = {worst}");
+    }
+
+    #[test]
     fn input_x_shifts_both_anchors() {
         let p = Parameters { n_masses: 0, ..Parameters::default() };
         let exc = Excitation {
@@ -261,7 +428,7 @@ mod tests {
             x: LinearInput { value: 0.01, ..Default::default() },
             ..Default::default()
         };
-        let sim = Simulation::new(&p, exc, 1e-4, 0.0);
+        let sim = Simulation::new(&p, exc, 1e-4, 0.0, Method::Automatic);
         let mut v = Values::start();
         sim.write_outputs(&mut v);
         assert_eq!((v.real(vr::X_B), v.real(vr::X_C)), (0.01, 0.01));

@@ -41,13 +41,20 @@ fn every_parameter_and_input_reaches_the_model() {
         VARIABLES.iter().filter(|v| matches!(v.causality, Causality::Parameter | Causality::Input))
     {
         let start = v.start.expect("parameters and inputs have start values");
-        let changed = match v.kind {
+        let candidates: Vec<f64> = match v.kind {
             // A 5 % change, or a small value for a zero start (within every range).
-            Kind::Real if start == 0.0 => 0.01,
-            Kind::Real => start * 1.05,
-            Kind::Integer => start - 1.0,
-            Kind::Boolean => 1.0 - start,
+            Kind::Real if start == 0.0 => vec![0.01],
+            Kind::Real => vec![start * 1.05],
+            // Neighbouring values within the declared range (one of them may
+            // coincide with the start value's effect, e.g. solver 0 = 1 here).
+            Kind::Integer => [1.0, -1.0, 2.0, -2.0]
+                .map(|d| start + d)
+                .into_iter()
+                .filter(|c| v.min.is_none_or(|m| *c >= m) && v.max.is_none_or(|m| *c <= m))
+                .collect(),
+            Kind::Boolean => vec![1.0 - start],
         };
-        assert_ne!(response(v.name, Some(changed)), base, "{} has no effect", v.name);
+        let changes = candidates.iter().any(|&c| response(v.name, Some(c)) != base);
+        assert!(changes, "{} has no effect (tried {candidates:?})", v.name);
     }
 }

@@ -6,14 +6,19 @@ mod common;
 use common::{Slave, OK};
 use fibre_pendulum::physics::excitation::Excitation;
 use fibre_pendulum::physics::parameters::Parameters;
-use fibre_pendulum::simulation::Simulation;
+use fibre_pendulum::simulation::{Method, Simulation};
 
 /// Largest φ over the first 2 s at 5 Hz, x0 = 0.02 m (the first resonant
 /// build-up peaks at ~1.14 s), sampled every 1 ms, at tol 1e-6.
 fn max_phi(n_masses: usize, m_v: f64) -> f64 {
     let p = Parameters { n_masses, m_v, ..Parameters::default() };
-    let mut sim =
-        Simulation::new(&p, Excitation { x0: p.x0, f: p.f, ..Default::default() }, 1e-6, 0.0);
+    let mut sim = Simulation::new(
+        &p,
+        Excitation { x0: p.x0, f: p.f, ..Default::default() },
+        1e-6,
+        0.0,
+        Method::Automatic,
+    );
     let pend = 4 * n_masses;
     (1..=2000)
         .map(|i| {
@@ -88,7 +93,13 @@ fn fibre_points_trace_the_fibre_length() {
 /// upward zero crossings of ω.
 fn free_frequency(n_masses: usize, m_v: f64, phi_start: f64) -> f64 {
     let p = Parameters { n_masses, m_v, phi_start, x0: 0.0, ..Parameters::default() };
-    let mut sim = Simulation::new(&p, Excitation { f: p.f, ..Default::default() }, 1e-7, 0.0);
+    let mut sim = Simulation::new(
+        &p,
+        Excitation { f: p.f, ..Default::default() },
+        1e-7,
+        0.0,
+        Method::Automatic,
+    );
     let (pend, dt) = (4 * n_masses, 1e-3);
     let (mut prev, mut crossings) = (0.0, Vec::new());
     for i in 1..=4000 {

@@ -10,13 +10,19 @@
 
 use fibre_pendulum::physics::excitation::Excitation;
 use fibre_pendulum::physics::parameters::Parameters;
-use fibre_pendulum::simulation::Simulation;
+use fibre_pendulum::simulation::{Method, Simulation};
 use std::f64::consts::FRAC_PI_2;
 
 /// Largest |φ| over 10 s at excitation frequency `f` (stops once past 90°).
 fn peak(f_pre: f64, f_pre_paper: f64, f: f64) -> f64 {
     let p = Parameters { f_pre, f_pre_paper, f, ..Parameters::default() };
-    let mut sim = Simulation::new(&p, Excitation { x0: p.x0, f, ..Default::default() }, 1e-4, 0.0);
+    let mut sim = Simulation::new(
+        &p,
+        Excitation { x0: p.x0, f, ..Default::default() },
+        1e-4,
+        0.0,
+        Method::Automatic,
+    );
     let pend = 4 * p.n_masses;
     let mut peak: f64 = 0.0;
     for i in 1..=10_000 {

@@ -11,7 +11,7 @@ use crate::model_description::{index_of, Causality, Kind, Variability, Variable,
 use crate::model_description::{vr, DEFAULT_TOLERANCE};
 use crate::physics::excitation::{Excitation, LinearInput};
 use crate::physics::parameters::Parameters;
-use crate::simulation::{write_calculated_parameters, Simulation};
+use crate::simulation::{write_calculated_parameters, Method, Simulation};
 use crate::values::Values;
 
 /// A failed call: the status to return and the message to log.
@@ -173,6 +173,7 @@ impl Instance {
             excitation,
             self.experiment.tolerance,
             self.experiment.start_time,
+            Method::from_parameter(self.values.integer(vr::SOLVER)),
         );
         write_calculated_parameters(&params, &mut self.values);
         sim.write_outputs(&mut self.values);
@@ -195,10 +196,12 @@ impl Instance {
         self.state = ModelState::StepComplete;
         let p = Parameters::from_values(&self.values);
         self.event(&format!(
-            "initialized: l_eq = {} m, l_v0 = {} m, f_natural = {} Hz",
+            "initialized: l_eq = {} m, l_v0 = {} m, f_natural = {} Hz; {} states, solver {}",
             p.l_eq(),
             p.l_v0(),
-            p.f_natural()
+            p.f_natural(),
+            self.simulation().state().len(),
+            self.simulation().method().name()
         ));
         Ok(())
     }
