@@ -22,10 +22,10 @@ pub fn step_budget(span: f64) -> u64 {
 
 /// The model, the excitation and the branches of eq. 2 form the ODE the
 /// solver integrates.
-struct Rhs<'a> {
-    model: &'a Model,
-    excitation: &'a Excitation,
-    taut: &'a [bool],
+pub(crate) struct Rhs<'a> {
+    pub(crate) model: &'a Model,
+    pub(crate) excitation: &'a Excitation,
+    pub(crate) taut: &'a [bool],
 }
 
 impl OdeSystem for Rhs<'_> {

@@ -250,7 +250,8 @@ impl Model {
 mod tests {
     use super::*;
     use crate::physics::parameters::Parameters;
-    use crate::solver::{Dopri5, OdeSystem, Outcome, Rodas4, SolverError, Tolerance};
+    use crate::simulation::Rhs;
+    use crate::solver::{Dopri5, Outcome, Rodas4, SolverError, Tolerance};
 
     /// xorshift64*: reproducible pseudo-random numbers in [-1, 1).
     struct Rng(u64);
@@ -261,39 +262,6 @@ mod tests {
             self.0 ^= self.0 >> 27;
             let r = self.0.wrapping_mul(0x2545_f491_4f6c_dd1d);
             (r >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-        }
-    }
-
-    /// The model as an ODE on fixed branches, as the simulation's wrapper
-    /// forwards it.
-    struct Rhs<'a> {
-        model: &'a Model,
-        exc: &'a Excitation,
-        taut: &'a [bool],
-    }
-    impl OdeSystem for Rhs<'_> {
-        fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
-            self.model.derivatives(self.exc, t, y, self.taut, dy);
-        }
-        fn bandwidth(&self) -> Option<(usize, usize)> {
-            Some(self.model.jacobian_bandwidth())
-        }
-        fn jacobian(&self, t: f64, y: &[f64], jac: &mut Banded) -> bool {
-            self.model.jacobian(self.exc, t, y, self.taut, jac);
-            true
-        }
-        fn time_derivative(&self, t: f64, y: &[f64], ft: &mut [f64]) -> bool {
-            self.model.time_derivative(self.exc, t, y, self.taut, ft);
-            true
-        }
-        fn velocity_of(&self, i: usize) -> Option<usize> {
-            self.model.velocity_of(i)
-        }
-        fn switch_count(&self) -> usize {
-            self.model.switch_count()
-        }
-        fn switches(&self, t: f64, y: &[f64], g: &mut [f64]) {
-            self.model.switches(self.exc, t, y, g);
         }
     }
 
@@ -513,7 +481,7 @@ mod tests {
     ) {
         loop {
             let taut = branches(m, exc, *t, y);
-            let sys = Rhs { model: m, exc, taut: &taut };
+            let sys = Rhs { model: m, excitation: exc, taut: &taut };
             if step(&sys, t, y).unwrap() == Outcome::Reached {
                 assert_eq!(*t, t_end);
                 return;

@@ -311,16 +311,8 @@ impl Dopri5 {
 
 #[cfg(test)]
 mod tests {
+    use super::super::test_systems::{Blowup, Fall, Oscillator};
     use super::*;
-
-    /// Harmonic oscillator `y'' = −y`: exact solution `(cos t, −sin t)`.
-    struct Oscillator;
-    impl OdeSystem for Oscillator {
-        fn rhs(&self, _t: f64, y: &[f64], dy: &mut [f64]) {
-            dy[0] = y[1];
-            dy[1] = -y[0];
-        }
-    }
 
     fn error_of_fixed_steps(n: usize) -> f64 {
         let mut s = Dopri5::new(2, Tolerance::uniform(1.0));
@@ -389,23 +381,6 @@ mod tests {
         assert!((order - 5.0).abs() < 0.3, "local order {order}");
     }
 
-    /// Free fall `x'' = −1` while the branch `on` holds, switched off at `x = 0`.
-    struct Fall {
-        on: bool,
-    }
-    impl OdeSystem for Fall {
-        fn rhs(&self, _t: f64, y: &[f64], dy: &mut [f64]) {
-            dy[0] = y[1];
-            dy[1] = if self.on { -1.0 } else { 0.0 };
-        }
-        fn switch_count(&self) -> usize {
-            1
-        }
-        fn switches(&self, _t: f64, y: &[f64], g: &mut [f64]) {
-            g[0] = y[0];
-        }
-    }
-
     #[test]
     fn stops_just_past_a_switch_with_the_exact_state() {
         let mut s = Dopri5::new(2, Tolerance::uniform(1e-6));
@@ -423,13 +398,6 @@ mod tests {
 
     #[test]
     fn diverging_system_fails_with_last_good_state() {
-        /// `y' = y²` blows up at t = 1 from y(0) = 1.
-        struct Blowup;
-        impl OdeSystem for Blowup {
-            fn rhs(&self, _t: f64, y: &[f64], dy: &mut [f64]) {
-                dy[0] = y[0] * y[0];
-            }
-        }
         let mut s = Dopri5::new(1, Tolerance::uniform(1e-6));
         let (mut t, mut y) = (0.0, vec![1.0]);
         let r = s.integrate(&Blowup, &mut t, &mut y, 2.0, 100_000);

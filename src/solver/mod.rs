@@ -18,6 +18,8 @@ pub mod banded;
 pub mod dopri5;
 pub mod events;
 pub mod rodas4;
+#[cfg(test)]
+mod test_systems;
 
 pub use banded::{Banded, SecondOrder};
 pub use dopri5::Dopri5;

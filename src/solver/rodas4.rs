@@ -539,6 +539,7 @@ impl Rodas4 {
 
 #[cfg(test)]
 mod tests {
+    use super::super::test_systems::{Blowup, Fall};
     use super::*;
     use crate::solver::Dopri5;
 
@@ -749,23 +750,6 @@ mod tests {
         assert!((order - 4.0).abs() < 0.3, "local order {order}");
     }
 
-    /// Free fall `x'' = −1` while the branch `on` holds, switched off at `x = 0`.
-    struct Fall {
-        on: bool,
-    }
-    impl OdeSystem for Fall {
-        fn rhs(&self, _t: f64, y: &[f64], dy: &mut [f64]) {
-            dy[0] = y[1];
-            dy[1] = if self.on { -1.0 } else { 0.0 };
-        }
-        fn switch_count(&self) -> usize {
-            1
-        }
-        fn switches(&self, _t: f64, y: &[f64], g: &mut [f64]) {
-            g[0] = y[0];
-        }
-    }
-
     #[test]
     fn stops_just_past_a_switch_with_the_exact_state() {
         let mut s = Rodas4::new(2, Tolerance::uniform(1e-6), (1, 1));
@@ -831,13 +815,6 @@ mod tests {
 
     #[test]
     fn diverging_system_fails_with_last_good_state() {
-        /// `y' = y²` blows up at t = 1 from y(0) = 1.
-        struct Blowup;
-        impl OdeSystem for Blowup {
-            fn rhs(&self, _t: f64, y: &[f64], dy: &mut [f64]) {
-                dy[0] = y[0] * y[0];
-            }
-        }
         let mut s = Rodas4::new(1, Tolerance::uniform(1e-6), (0, 0));
         let (mut t, mut y) = (0.0, vec![1.0]);
         let r = s.integrate(&Blowup, &mut t, &mut y, 2.0, 100_000);

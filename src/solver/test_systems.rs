@@ -1,0 +1,40 @@
+//! Small ODEs with known solutions, shared by the solvers' tests.
+
+use super::OdeSystem;
+
+/// Harmonic oscillator `y'' = −y`: from `(1, 0)` the solution is `(cos t, −sin t)`.
+pub struct Oscillator;
+
+impl OdeSystem for Oscillator {
+    fn rhs(&self, _t: f64, y: &[f64], dy: &mut [f64]) {
+        dy[0] = y[1];
+        dy[1] = -y[0];
+    }
+}
+
+/// Free fall `x'' = −1` while the branch `on` holds, switched off at `x = 0`.
+pub struct Fall {
+    pub on: bool,
+}
+
+impl OdeSystem for Fall {
+    fn rhs(&self, _t: f64, y: &[f64], dy: &mut [f64]) {
+        dy[0] = y[1];
+        dy[1] = if self.on { -1.0 } else { 0.0 };
+    }
+    fn switch_count(&self) -> usize {
+        1
+    }
+    fn switches(&self, _t: f64, y: &[f64], g: &mut [f64]) {
+        g[0] = y[0];
+    }
+}
+
+/// `y' = y²`: blows up at t = 1 from y(0) = 1.
+pub struct Blowup;
+
+impl OdeSystem for Blowup {
+    fn rhs(&self, _t: f64, y: &[f64], dy: &mut [f64]) {
+        dy[0] = y[0] * y[0];
+    }
+}
