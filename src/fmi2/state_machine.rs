@@ -14,6 +14,15 @@ pub enum ModelState {
 }
 
 impl ModelState {
+    pub const ALL: [ModelState; 6] = [
+        ModelState::Instantiated,
+        ModelState::InitializationMode,
+        ModelState::StepComplete,
+        ModelState::StepFailed,
+        ModelState::Terminated,
+        ModelState::Error,
+    ];
+
     /// Name as in the standard, for messages.
     pub fn name(self) -> &'static str {
         match self {
@@ -74,6 +83,44 @@ const ANY: u32 = INSTANTIATED | INIT | COMPLETE | FAILED | TERMINATED | ERROR;
 const READABLE: u32 = INIT | COMPLETE | FAILED | TERMINATED | ERROR;
 
 impl Call {
+    /// Every call, in declaration order.
+    pub const ALL: [Call; 31] = {
+        use Call::*;
+        [
+            SetDebugLogging,
+            FreeInstance,
+            SetupExperiment,
+            EnterInitializationMode,
+            ExitInitializationMode,
+            Terminate,
+            Reset,
+            GetReal,
+            GetInteger,
+            GetBoolean,
+            GetString,
+            SetReal,
+            SetInteger,
+            SetBoolean,
+            SetString,
+            GetFmuState,
+            SetFmuState,
+            FreeFmuState,
+            SerializedFmuStateSize,
+            SerializeFmuState,
+            DeSerializeFmuState,
+            GetDirectionalDerivative,
+            SetRealInputDerivatives,
+            GetRealOutputDerivatives,
+            DoStep,
+            CancelStep,
+            GetStatus,
+            GetRealStatus,
+            GetIntegerStatus,
+            GetBooleanStatus,
+            GetStringStatus,
+        ]
+    };
+
     /// The C function name, for messages.
     pub fn name(self) -> &'static str {
         use Call::*;
@@ -144,18 +191,11 @@ impl Call {
         if self.allowed_states() & state as u32 != 0 {
             return Ok(());
         }
-        let allowed: Vec<_> = [
-            ModelState::Instantiated,
-            ModelState::InitializationMode,
-            ModelState::StepComplete,
-            ModelState::StepFailed,
-            ModelState::Terminated,
-            ModelState::Error,
-        ]
-        .into_iter()
-        .filter(|s| self.allowed_states() & *s as u32 != 0)
-        .map(ModelState::name)
-        .collect();
+        let allowed: Vec<_> = ModelState::ALL
+            .into_iter()
+            .filter(|s| self.allowed_states() & *s as u32 != 0)
+            .map(ModelState::name)
+            .collect();
         Err(if allowed.is_empty() {
             format!("{} is never allowed for this FMU", self.name())
         } else {

@@ -17,42 +17,7 @@ use std::ptr::{null, null_mut};
 /// Every instance function of the API (all but fmi2GetTypesPlatform,
 /// fmi2GetVersion and fmi2Instantiate); `abuse_call_order` checks this list
 /// against the functions exported by `src/fmi2/exports.rs`.
-pub const ALL_CALLS: [Call; 31] = {
-    use Call::*;
-    [
-        SetDebugLogging,
-        FreeInstance,
-        SetupExperiment,
-        EnterInitializationMode,
-        ExitInitializationMode,
-        Terminate,
-        Reset,
-        GetReal,
-        GetInteger,
-        GetBoolean,
-        GetString,
-        SetReal,
-        SetInteger,
-        SetBoolean,
-        SetString,
-        GetFmuState,
-        SetFmuState,
-        FreeFmuState,
-        SerializedFmuStateSize,
-        SerializeFmuState,
-        DeSerializeFmuState,
-        GetDirectionalDerivative,
-        SetRealInputDerivatives,
-        GetRealOutputDerivatives,
-        DoStep,
-        CancelStep,
-        GetStatus,
-        GetRealStatus,
-        GetIntegerStatus,
-        GetBooleanStatus,
-        GetStringStatus,
-    ]
-};
+pub const ALL_CALLS: [Call; Call::ALL.len()] = Call::ALL;
 
 /// The states a master can reach: the error state only through a panic, so
 /// only with the `fault-injection` feature.
