@@ -107,6 +107,16 @@ impl Parameters {
                 self.f_static()
             ));
         }
+        if !(self.f_natural().is_finite() && self.l_v0().is_finite()) {
+            return Err(format!(
+                "the parameters overflow the derived quantities (f_natural = {}, l_v0 = {}): \
+                 I_A = {:e} kg m2 and k_v = {:e} N/m are far outside any physical range",
+                self.f_natural(),
+                self.l_v0(),
+                self.i_a,
+                self.k_v
+            ));
+        }
         if self.n_masses > 0 && self.m_v <= 0.0 {
             return Err(format!(
                 "m_v = {} kg: point-mass fibres need a positive mass (or set n_masses = 0 \
@@ -218,6 +228,8 @@ mod tests {
         assert!(p.check().unwrap_err().contains("d = 1.5"));
         let p = Parameters { f_pre: 1e5, ..Parameters::default() };
         assert!(p.check().unwrap_err().contains("F_pre"));
+        let p = Parameters { i_a: 5e-324, ..Parameters::default() };
+        assert!(p.check().unwrap_err().contains("f_natural = inf"));
         assert!(Parameters::default().check().is_ok());
     }
 }
