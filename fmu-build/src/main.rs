@@ -1,5 +1,6 @@
-//! Builds the FibrePendulum library, packages it as an FMI 2.0 co-simulation FMU and runs the
-//! packaged binary over the model's DefaultExperiment, as a master would.
+//! Builds the FibrePendulum library, packages it as an FMI 2.0 co-simulation FMU (with an icon and
+//! HTML documentation generated from the model description) and runs the packaged binary over the
+//! model's DefaultExperiment, as a master would.
 
 // The FMU's platform folder is linux64, and the logger relies on the x86_64 SysV calling
 // convention (see runner.rs).
@@ -7,11 +8,14 @@
 compile_error!("fmu-build packages and runs linux64 (x86_64 Linux) binaries only");
 
 mod cargo_build;
+mod documentation;
 mod dylib;
 mod error;
 mod fmi2;
+mod icon;
 mod model;
 mod package;
+mod png;
 mod runner;
 mod tempdir;
 
@@ -24,8 +28,9 @@ use std::process::ExitCode;
 const USAGE: &str = "\
 Usage: cargo run --release -p fmu-build -- [--out PATH] [--no-run]
 
-Builds the fibre-pendulum library in release mode, packages it with modelDescription.xml as an
-FMI 2.0 co-simulation FMU, then loads the packaged binary and simulates the DefaultExperiment.
+Builds the fibre-pendulum library in release mode, packages it with modelDescription.xml, the icon
+model.png and documentation/index.html (both generated from modelDescription.xml) as an FMI 2.0
+co-simulation FMU, then loads the packaged binary and simulates the DefaultExperiment.
 
 Options:
   --out PATH  where to write the FMU (default: <target dir>/fmu/<modelIdentifier>.fmu)
@@ -86,12 +91,21 @@ fn run(options: &Options) -> Result<()> {
     let xml =
         std::fs::read_to_string(&xml_path).context(format!("reading {}", xml_path.display()))?;
     let model = ModelDescription::parse(&xml).context(xml_path.display())?;
+    let description = documentation::Description::parse(&xml).context(xml_path.display())?;
+    let geometry = description.geometry().context(format!("drawing {}", package::ICON))?;
+    let icon = icon::render(&geometry);
+    let html = description.html(&icon);
+    let content = package::Content {
+        model_description: xml.as_bytes(),
+        icon: &icon,
+        documentation: html.as_bytes(),
+    };
     let binary = std::fs::read(&library).context(format!("reading {}", library.display()))?;
     let fmu = match &options.out {
         Some(out) => out.clone(),
         None => target_dir.join("fmu").join(format!("{}.fmu", model.model_identifier)),
     };
-    package::write_fmu(&fmu, xml.as_bytes(), &model.model_identifier, &binary)?;
+    package::write_fmu(&fmu, &content, &model.model_identifier, &binary)?;
     let size = std::fs::metadata(&fmu).context(fmu.display())?.len();
     println!("FMU:              {} ({size} bytes)", fmu.display());
     if options.no_run {

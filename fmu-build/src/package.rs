@@ -11,6 +11,18 @@ use zip::{CompressionMethod, ZipArchive, ZipWriter};
 pub const MODEL_DESCRIPTION: &str = "modelDescription.xml";
 /// The FMI 2.0 platform folder of the binary this tool packages.
 const PLATFORM: &str = "linux64";
+/// The archive path of the FMU's icon (FMI 2.0: a PNG at the root).
+pub const ICON: &str = "model.png";
+/// The archive path of the documentation's entry point (FMI 2.0: `documentation/index.html`).
+pub const DOCUMENTATION: &str = "documentation/index.html";
+
+/// The parts of an FMU besides the binary.
+#[derive(Debug, Clone, Copy)]
+pub struct Content<'a> {
+    pub model_description: &'a [u8],
+    pub icon: &'a [u8],
+    pub documentation: &'a [u8],
+}
 
 /// The archive path of the shared library for `model_identifier`.
 pub fn binary_entry(model_identifier: &str) -> String {
@@ -20,7 +32,7 @@ pub fn binary_entry(model_identifier: &str) -> String {
 /// Writes the FMU to `out` via a temporary file in the same directory, then renames it into place.
 pub fn write_fmu(
     out: &Path,
-    model_description: &[u8],
+    content: &Content,
     model_identifier: &str,
     binary: &[u8],
 ) -> Result<()> {
@@ -33,7 +45,7 @@ pub fn write_fmu(
     let written = File::create(&temp)
         .context(format!("creating {}", temp.display()))
         .and_then(|file| {
-            let file = write_archive(file, model_description, model_identifier, binary)
+            let file = write_archive(file, content, model_identifier, binary)
                 .context(format!("writing {}", temp.display()))?;
             file.sync_all().context(format!("syncing {}", temp.display()))
         })
@@ -58,15 +70,21 @@ fn temp_path(out: &Path) -> PathBuf {
 
 fn write_archive(
     file: File,
-    model_description: &[u8],
+    content: &Content,
     model_identifier: &str,
     binary: &[u8],
 ) -> zip::result::ZipResult<File> {
     let options = SimpleFileOptions::default().compression_method(CompressionMethod::Deflated);
     let executable = options.unix_permissions(0o755);
+    let readable = options.unix_permissions(0o644);
     let mut zip = ZipWriter::new(file);
-    zip.start_file(MODEL_DESCRIPTION, options.unix_permissions(0o644))?;
-    zip.write_all(model_description)?;
+    zip.start_file(MODEL_DESCRIPTION, readable)?;
+    zip.write_all(content.model_description)?;
+    zip.start_file(ICON, readable)?;
+    zip.write_all(content.icon)?;
+    zip.add_directory("documentation/", executable)?;
+    zip.start_file(DOCUMENTATION, readable)?;
+    zip.write_all(content.documentation)?;
     zip.add_directory("binaries/", executable)?;
     zip.add_directory(format!("binaries/{PLATFORM}/"), executable)?;
     zip.start_file(binary_entry(model_identifier), executable)?;
@@ -82,10 +100,13 @@ mod tests {
 
     const XML: &[u8] = b"<fmiModelDescription/>";
     const BINARY: &[u8] = b"\x7fELF not really a shared library";
+    const PNG: &[u8] = b"\x89PNG not really an image";
+    const HTML: &[u8] = b"<!DOCTYPE html><title>M</title>";
+    const CONTENT: Content = Content { model_description: XML, icon: PNG, documentation: HTML };
 
     fn package(dir: &TempDir) -> PathBuf {
         let out = dir.path().join("sub/dir/M.fmu");
-        write_fmu(&out, XML, "M", BINARY).unwrap();
+        write_fmu(&out, &CONTENT, "M", BINARY).unwrap();
         out
     }
 
@@ -97,9 +118,22 @@ mod tests {
         let names: Vec<_> = archive.file_names().collect();
         assert_eq!(
             names,
-            ["modelDescription.xml", "binaries/", "binaries/linux64/", "binaries/linux64/M.so"]
+            [
+                "modelDescription.xml",
+                "model.png",
+                "documentation/",
+                "documentation/index.html",
+                "binaries/",
+                "binaries/linux64/",
+                "binaries/linux64/M.so"
+            ]
         );
-        for (name, content) in [(MODEL_DESCRIPTION, XML), ("binaries/linux64/M.so", BINARY)] {
+        for (name, content) in [
+            (MODEL_DESCRIPTION, XML),
+            (ICON, PNG),
+            (DOCUMENTATION, HTML),
+            ("binaries/linux64/M.so", BINARY),
+        ] {
             let mut entry = archive.by_name(name).unwrap();
             assert_eq!(entry.compression(), CompressionMethod::Deflated, "{name}");
             let mut bytes = Vec::new();
@@ -122,6 +156,8 @@ mod tests {
         extract(&out, &unpacked).unwrap();
         assert_eq!(fs::read(unpacked.join(MODEL_DESCRIPTION)).unwrap(), XML);
         assert_eq!(fs::read(unpacked.join(binary_entry("M"))).unwrap(), BINARY);
+        assert_eq!(fs::read(unpacked.join(ICON)).unwrap(), PNG);
+        assert_eq!(fs::read(unpacked.join(DOCUMENTATION)).unwrap(), HTML);
     }
 
     #[test]
@@ -131,7 +167,7 @@ mod tests {
         let out = dir.path().join("M.fmu");
         fs::create_dir(&out).unwrap();
         fs::write(out.join("keep"), b"").unwrap();
-        assert!(write_fmu(&out, XML, "M", BINARY).is_err());
+        assert!(write_fmu(&out, &CONTENT, "M", BINARY).is_err());
         let left: Vec<_> = fs::read_dir(dir.path()).unwrap().collect();
         assert_eq!(left.len(), 1);
     }

@@ -1,0 +1,483 @@
+//! The FMU's documentation (`documentation/index.html`) and the inputs of its icon, generated from
+//! the same modelDescription.xml that is packaged, so neither can drift from it. The prose that
+//! is not in the XML (the system, its equations, the citation) is kept in `fmu-build/doc/`.
+
+use crate::error::{Context, Error, Result};
+use crate::icon::Geometry;
+use quick_xml::events::{BytesStart, Event};
+use quick_xml::Reader;
+use std::fmt::Write;
+
+/// What the model is and its equations: static HTML, inserted as it stands.
+const SYSTEM_HTML: &str = include_str!("../doc/model.html");
+/// How to cite the paper the model comes from.
+const CITATION_HTML: &str = include_str!("../doc/citation.html");
+
+/// An element's attributes in document order, unescaped.
+type Attributes = Vec<(String, String)>;
+
+/// Everything of the model description that the documentation shows.
+#[derive(Debug, Default)]
+pub struct Description {
+    model: Attributes,
+    co_simulation: Attributes,
+    experiment: Attributes,
+    units: Vec<Unit>,
+    pub variables: Vec<Variable>,
+}
+
+#[derive(Debug, Default)]
+struct Unit {
+    name: String,
+    base: Attributes,
+    display: Vec<String>,
+}
+
+/// One ScalarVariable with the attributes of its type element.
+#[derive(Debug, Default)]
+pub struct Variable {
+    pub name: String,
+    value_reference: String,
+    causality: String,
+    variability: String,
+    description: String,
+    /// Real, Integer, Boolean, String or Enumeration.
+    kind: String,
+    typed: Attributes,
+}
+
+fn attributes(element: &BytesStart) -> Result<Attributes> {
+    let tag = String::from_utf8_lossy(element.local_name().as_ref()).into_owned();
+    element
+        .attributes()
+        .map(|attribute| {
+            let attribute = attribute.context(format!("{tag}: bad attribute"))?;
+            let key = String::from_utf8_lossy(attribute.key.local_name().as_ref()).into_owned();
+            let value = attribute.unescape_value().context(format!("{tag}/@{key}"))?;
+            Ok((key, value.into_owned()))
+        })
+        .collect()
+}
+
+fn get<'a>(attributes: &'a Attributes, name: &str) -> Option<&'a str> {
+    attributes.iter().find(|(key, _)| key == name).map(|(_, value)| value.as_str())
+}
+
+impl Variable {
+    fn attribute(&self, name: &str) -> Option<&str> {
+        get(&self.typed, name)
+    }
+
+    /// The start value as a number, if it has one.
+    fn start(&self) -> Option<f64> {
+        self.attribute("start")?.trim().parse().ok()
+    }
+}
+
+impl Description {
+    pub fn parse(xml: &str) -> Result<Self> {
+        let mut reader = Reader::from_str(xml);
+        let mut description = Self::default();
+        let mut in_variable = false;
+        loop {
+            let event = reader
+                .read_event()
+                .context(format!("XML error at byte {}", reader.error_position()))?;
+            let element = match &event {
+                Event::Start(e) | Event::Empty(e) => e,
+                Event::End(e) if e.local_name().as_ref() == b"ScalarVariable" => {
+                    in_variable = false;
+                    continue;
+                }
+                Event::Eof => break,
+                _ => continue,
+            };
+            let tag = element.local_name();
+            match tag.as_ref() {
+                b"fmiModelDescription" => description.model = attributes(element)?,
+                b"CoSimulation" => description.co_simulation = attributes(element)?,
+                b"DefaultExperiment" => description.experiment = attributes(element)?,
+                b"Unit" => description.units.push(Unit {
+                    name: get(&attributes(element)?, "name").unwrap_or_default().to_owned(),
+                    ..Unit::default()
+                }),
+                b"BaseUnit" => {
+                    if let Some(unit) = description.units.last_mut() {
+                        unit.base = attributes(element)?;
+                    }
+                }
+                b"DisplayUnit" => {
+                    if let Some(unit) = description.units.last_mut() {
+                        let a = attributes(element)?;
+                        let factor = get(&a, "factor").unwrap_or("1");
+                        let name = get(&a, "name").unwrap_or_default();
+                        unit.display.push(format!("{name} (factor {factor})"));
+                    }
+                }
+                b"ScalarVariable" => {
+                    let a = attributes(element)?;
+                    let text = |name, default: &str| get(&a, name).unwrap_or(default).to_owned();
+                    description.variables.push(Variable {
+                        name: get(&a, "name")
+                            .ok_or_else(|| Error::new("ScalarVariable lacks a name"))?
+                            .to_owned(),
+                        value_reference: text("valueReference", ""),
+                        causality: text("causality", "local"),
+                        variability: text("variability", "continuous"),
+                        description: text("description", ""),
+                        ..Variable::default()
+                    });
+                    in_variable = matches!(event, Event::Start(_));
+                }
+                kind @ (b"Real" | b"Integer" | b"Boolean" | b"String" | b"Enumeration")
+                    if in_variable =>
+                {
+                    if let Some(variable) = description.variables.last_mut() {
+                        variable.kind = String::from_utf8_lossy(kind).into_owned();
+                        variable.typed = attributes(element)?;
+                    }
+                }
+                _ => {}
+            }
+        }
+        if description.model.is_empty() {
+            return Err(Error::new("no fmiModelDescription element"));
+        }
+        Ok(description)
+    }
+
+    fn model(&self, name: &str) -> &str {
+        get(&self.model, name).unwrap_or_default()
+    }
+
+    fn variable(&self, name: &str) -> Option<&Variable> {
+        self.variables.iter().find(|v| v.name == name)
+    }
+
+    /// The icon's geometry: the start values of `a`, `d`, `l` and `n_masses`.
+    pub fn geometry(&self) -> Result<Geometry> {
+        let start = |name: &str| {
+            self.variable(name).and_then(Variable::start).filter(|x| x.is_finite()).ok_or_else(
+                || Error::new(format!("no variable {name:?} with a numeric start value")),
+            )
+        };
+        let (a, d, l) = (start("a")?, start("d")?, start("l")?);
+        if !(a > 0.0 && l > 0.0 && (0.0..=l).contains(&d)) {
+            return Err(Error::new(format!("cannot draw a = {a}, d = {d}, l = {l}")));
+        }
+        let n = start("n_masses")?;
+        if !(0.0..=1000.0).contains(&n) || n.fract() != 0.0 {
+            return Err(Error::new(format!("cannot draw n_masses = {n}")));
+        }
+        Ok(Geometry { a, d, l, n_masses: n as u32 })
+    }
+
+    /// The complete, self-contained page; `icon` (a PNG) is embedded as a data URI.
+    pub fn html(&self, icon: &[u8]) -> String {
+        let name = escape(self.model("modelName"));
+        let mut html = String::new();
+        let w = &mut html;
+        let _ = write!(
+            w,
+            "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n\
+             <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"/>\n\
+             <title>{name}: FMI 2.0 Co-Simulation FMU</title>\n<style>{STYLE}</style>\n\
+             </head>\n<body>\n<header>\n<img class=\"icon\" alt=\"The system at its default \
+             geometry\" width=\"128\" height=\"128\" src=\"data:image/png;base64,{}\"/>\n\
+             <h1>{name}</h1>\n<p class=\"lead\">{}</p>\n</header>\n",
+            base64(icon),
+            escape(self.model("description")),
+        );
+        self.write_identity(w);
+        w.push_str(without_leading_comment(SYSTEM_HTML));
+        self.write_variables(w);
+        self.write_units(w);
+        self.write_experiment(w);
+        self.write_capabilities(w);
+        w.push_str(without_leading_comment(CITATION_HTML));
+        let _ = write!(
+            w,
+            "<footer>Generated by {} from modelDescription.xml.</footer>\n</body>\n</html>\n",
+            escape(self.model("generationTool"))
+        );
+        html
+    }
+
+    fn write_identity(&self, w: &mut String) {
+        w.push_str("<section id=\"identity\">\n<h2>Identity</h2>\n<table class=\"pairs\">\n");
+        for key in ["fmiVersion", "version", "guid", "author", "license", "generationTool"] {
+            if let Some(value) = get(&self.model, key) {
+                let _ =
+                    writeln!(w, "<tr><th>{key}</th><td><code>{}</code></td></tr>", escape(value));
+            }
+        }
+        if let Some(id) = get(&self.co_simulation, "modelIdentifier") {
+            let _ = writeln!(
+                w,
+                "<tr><th>modelIdentifier</th><td><code>{}</code> (binary \
+                 <code>binaries/linux64/{0}.so</code>)</td></tr>",
+                escape(id)
+            );
+        }
+        w.push_str("</table>\n</section>\n");
+    }
+
+    fn write_variables(&self, w: &mut String) {
+        let _ = write!(
+            w,
+            "<section id=\"variables\">\n<h2>Variables</h2>\n<p>All {} ScalarVariables of the \
+             model description, in its order (index = position, as ModelStructure counts).</p>\n\
+             <div class=\"scroll\"><table class=\"variables\">\n<thead><tr><th>#</th><th>name</th>\
+             <th>vr</th><th>causality</th><th>variability</th><th>type</th><th>unit</th>\
+             <th>start</th><th>min</th><th>max</th><th>description</th></tr></thead>\n<tbody>\n",
+            self.variables.len()
+        );
+        for (index, v) in self.variables.iter().enumerate() {
+            let cell = |name| v.attribute(name).map(escape).unwrap_or_default();
+            let unit = match (v.attribute("unit"), v.attribute("displayUnit")) {
+                (Some(unit), Some(display)) if display != unit => {
+                    format!("{} (display {})", escape(unit), escape(display))
+                }
+                (Some(unit), _) => escape(unit),
+                (None, _) => String::new(),
+            };
+            let _ = writeln!(
+                w,
+                "<tr id=\"var-{}\"><td>{}</td><td><code>{}</code></td><td>{}</td><td>{}</td>\
+                 <td>{}</td><td>{}</td><td>{unit}</td><td>{}</td><td>{}</td><td>{}</td>\
+                 <td>{}</td></tr>",
+                escape(&v.name).replace(['[', ']'], "_"),
+                index + 1,
+                escape(&v.name),
+                escape(&v.value_reference),
+                escape(&v.causality),
+                escape(&v.variability),
+                escape(&v.kind),
+                cell("start"),
+                cell("min"),
+                cell("max"),
+                escape(&v.description),
+            );
+        }
+        w.push_str("</tbody>\n</table></div>\n</section>\n");
+    }
+
+    fn write_units(&self, w: &mut String) {
+        if self.units.is_empty() {
+            return;
+        }
+        w.push_str(
+            "<section id=\"units\">\n<h2>Units</h2>\n<table>\n<thead><tr><th>unit</th>\
+             <th>SI base units (exponents)</th><th>display units</th></tr></thead>\n<tbody>\n",
+        );
+        for unit in &self.units {
+            let base: Vec<String> =
+                unit.base.iter().map(|(k, v)| format!("{}^{}", escape(k), escape(v))).collect();
+            let _ = writeln!(
+                w,
+                "<tr><td><code>{}</code></td><td>{}</td><td>{}</td></tr>",
+                escape(&unit.name),
+                base.join(" "),
+                escape(&unit.display.join(", "))
+            );
+        }
+        w.push_str("</tbody>\n</table>\n</section>\n");
+    }
+
+    fn write_experiment(&self, w: &mut String) {
+        w.push_str("<section id=\"experiment\">\n<h2>Default experiment</h2>\n");
+        if self.experiment.is_empty() {
+            w.push_str("<p>The model description declares none.</p>\n</section>\n");
+            return;
+        }
+        w.push_str("<table class=\"pairs\">\n");
+        for (key, value) in &self.experiment {
+            let unit = if key == "tolerance" { "" } else { " s" };
+            let _ =
+                writeln!(w, "<tr><th>{}</th><td>{}{unit}</td></tr>", escape(key), escape(value));
+        }
+        w.push_str("</table>\n</section>\n");
+    }
+
+    fn write_capabilities(&self, w: &mut String) {
+        w.push_str(
+            "<section id=\"capabilities\">\n<h2>Capability flags (CoSimulation)</h2>\n\
+             <table class=\"pairs\">\n",
+        );
+        for (key, value) in &self.co_simulation {
+            if key != "modelIdentifier" {
+                let _ = writeln!(w, "<tr><th>{}</th><td>{}</td></tr>", escape(key), escape(value));
+            }
+        }
+        w.push_str("</table>\n</section>\n");
+    }
+}
+
+const STYLE: &str = "
+body{font-family:system-ui,-apple-system,'Segoe UI',Roboto,sans-serif;line-height:1.5;color:#1d2330;
+background:#fff;max-width:72rem;margin:0 auto;padding:1rem 1.5rem 3rem}
+header{display:flex;flex-wrap:wrap;align-items:center;gap:0 1.5rem;border-bottom:2px solid #1c4085}
+header h1{margin:0.5rem 0;color:#1c4085}
+.lead{flex-basis:100%;font-size:1.05rem}
+.icon{border:1px solid #d5dbe6;border-radius:6px}
+h2{color:#1c4085;border-bottom:1px solid #d5dbe6;margin-top:2rem}
+h3{margin-bottom:0.3rem}
+pre{background:#f4f6fa;border:1px solid #d5dbe6;border-radius:4px;padding:0.6rem 0.8rem;overflow-x:auto}
+code,pre{font-family:ui-monospace,'DejaVu Sans Mono',Menlo,Consolas,monospace;font-size:0.9em}
+table{border-collapse:collapse;font-size:0.9rem}
+th,td{border:1px solid #d5dbe6;padding:0.2rem 0.5rem;text-align:left;vertical-align:top}
+thead th{background:#e8edf6;position:sticky;top:0}
+table.pairs th{background:#f4f6fa;font-weight:600}
+tbody tr:nth-child(even){background:#f9fafc}
+.scroll{overflow-x:auto}
+blockquote{border-left:4px solid #1c4085;margin:0.5rem 0;padding:0.2rem 1rem;background:#f4f6fa}
+footer{margin-top:2rem;color:#5b6475;font-size:0.85rem}
+";
+
+/// The static HTML without its leading comment (a note for whoever edits the file).
+fn without_leading_comment(html: &str) -> &str {
+    match html.strip_prefix("<!--").and_then(|rest| rest.split_once("-->")) {
+        Some((_, rest)) => rest.trim_start(),
+        None => html,
+    }
+}
+
+/// Escapes text for HTML element content and double- or single-quoted attribute values.
+pub fn escape(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&#39;"),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// Standard base64 with padding (RFC 4648), for the embedded icon.
+fn base64(bytes: &[u8]) -> String {
+    const ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
+    for group in bytes.chunks(3) {
+        let n = group.iter().enumerate().fold(0u32, |n, (i, &b)| n | u32::from(b) << (16 - 8 * i));
+        for i in 0..4 {
+            if i <= group.len() {
+                out.push(char::from(ALPHABET[(n >> (18 - 6 * i)) as usize & 63]));
+            } else {
+                out.push('=');
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MODEL: &str = include_str!("../../modelDescription/modelDescription.xml");
+
+    fn project() -> Description {
+        Description::parse(MODEL).unwrap()
+    }
+
+    /// The ScalarVariable names of the XML, found independently of `Description::parse`.
+    fn names_in_xml() -> Vec<String> {
+        MODEL
+            .split("<ScalarVariable name=\"")
+            .skip(1)
+            .map(|rest| rest[..rest.find('"').unwrap()].replace("&lt;", "<").replace("&amp;", "&"))
+            .collect()
+    }
+
+    #[test]
+    fn the_page_lists_every_variable_of_the_xml() {
+        let names = names_in_xml();
+        assert!(names.len() >= 72, "{} variables", names.len());
+        let description = project();
+        let parsed: Vec<_> = description.variables.iter().map(|v| v.name.clone()).collect();
+        assert_eq!(parsed, names);
+        let html = description.html(b"png");
+        for (index, name) in names.iter().enumerate() {
+            let row = format!(
+                "<tr id=\"var-{}\"><td>{}</td><td><code>{}</code></td>",
+                name.replace(['[', ']'], "_"),
+                index + 1,
+                escape(name)
+            );
+            assert!(html.contains(&row), "no row for {name}");
+        }
+        assert_eq!(html.matches("<tr id=\"var-").count(), names.len());
+        // Units, start values, bounds and descriptions come along.
+        assert!(html.contains("<td>kg.m2</td><td>3.288</td><td>0</td><td></td>"));
+        assert!(html.contains("<td>10</td><td>0</td><td>50</td>"));
+        assert!(html.contains("rad (display deg)"));
+        assert!(html.contains("(d &lt;= l)"), "descriptions are unescaped, then escaped again");
+    }
+
+    #[test]
+    fn the_page_has_the_prose_experiment_capabilities_and_citation() {
+        let html = project().html(&[0x89, b'P', b'N', b'G']);
+        for needle in [
+            "<title>FibrePendulum: FMI 2.0 Co-Simulation FMU</title>",
+            "two tension-only fibres",
+            "(eq. 1)",
+            "(eq. 2)",
+            "(eq. 4)",
+            "f_natural = sqrt(K/I_A)/2&#960;",
+            "F_pre_paper",
+            "<tr><th>stopTime</th><td>10 s</td></tr>",
+            "<tr><th>tolerance</th><td>1e-4</td></tr>",
+            "<tr><th>canHandleVariableCommunicationStepSize</th><td>true</td></tr>",
+            "<tr><th>canRunAsynchronuously</th><td>false</td></tr>",
+            "{f8a3c54a-88de-4b56-ae9e-8b60b30f5784}",
+            "Polach, Hajžman et al.",
+            "driven by fibres on its dynamic behaviour",
+            "src=\"data:image/png;base64,iVBORw==\"",
+        ] {
+            assert!(html.contains(needle), "missing {needle:?}");
+        }
+        assert!(!html.contains("<!--"), "the static files' notes stay out of the page");
+    }
+
+    #[test]
+    fn the_page_is_well_formed_and_self_contained() {
+        let html = project().html(&crate::icon::render(&project().geometry().unwrap()));
+        let mut reader = Reader::from_str(&html);
+        let mut depth = 0i32;
+        loop {
+            match reader.read_event() {
+                Ok(Event::Start(_)) => depth += 1,
+                Ok(Event::End(_)) => depth -= 1,
+                Ok(Event::Eof) => break,
+                Ok(_) => {}
+                Err(error) => panic!("not well-formed at {}: {error}", reader.error_position()),
+            }
+        }
+        assert_eq!(depth, 0);
+        for external in ["http:", "https:", "<link", "<script", "@import", "url("] {
+            assert!(!html.contains(external), "external resource {external:?}");
+        }
+    }
+
+    #[test]
+    fn reads_the_default_geometry() {
+        let geometry = project().geometry().unwrap();
+        assert_eq!(geometry, Geometry { a: 1.2, d: 0.75, l: 1.0, n_masses: 10 });
+        let xml = MODEL.replace(r#"start="0.75""#, r#"start="1.5""#);
+        assert!(Description::parse(&xml).unwrap().geometry().is_err(), "d > l");
+    }
+
+    #[test]
+    fn escapes_and_encodes() {
+        assert_eq!(escape(r#"a<b & "c" 'd'>"#), "a&lt;b &amp; &quot;c&quot; &#39;d&#39;&gt;");
+        assert_eq!(base64(b""), "");
+        assert_eq!(base64(b"f"), "Zg==");
+        assert_eq!(base64(b"fo"), "Zm8=");
+        assert_eq!(base64(b"foobar"), "Zm9vYmFy");
+    }
+}
