@@ -8,6 +8,7 @@
 compile_error!("fmu-build packages and runs linux64 (x86_64 Linux) binaries only");
 
 mod cargo_build;
+mod deflate;
 mod documentation;
 mod dylib;
 mod error;
