@@ -10,6 +10,7 @@
 //!   `modelDescription/modelDescription.xml` and the variable values.
 #![deny(unsafe_op_in_unsafe_fn)]
 
+pub mod codec;
 pub mod fmi2;
 pub mod model_description;
 pub mod physics;

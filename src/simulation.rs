@@ -1,8 +1,9 @@
 //! A running simulation of the model: state, time, excitation and solver.
 //! This is the co-simulation core; the FMI layer only drives it.
 
+use crate::codec::{Reader, Writer};
 use crate::model_description::{vr, VARIABLES};
-use crate::physics::excitation::Excitation;
+use crate::physics::excitation::{Excitation, LinearInput};
 use crate::physics::model::Model;
 use crate::physics::parameters::Parameters;
 use crate::solver::{Banded, Dopri5, OdeSystem, Outcome, Rodas4, SolverError, Stats, Tolerance};
@@ -156,6 +157,20 @@ impl Integrator {
             Integrator::Stiff(s) => s.restart(),
         }
     }
+
+    fn memory(&self) -> Vec<f64> {
+        match self {
+            Integrator::Explicit(s) => s.memory(),
+            Integrator::Stiff(s) => s.memory(),
+        }
+    }
+
+    fn set_memory(&mut self, memory: &[f64], stats: Stats) {
+        match self {
+            Integrator::Explicit(s) => s.set_memory(memory, stats),
+            Integrator::Stiff(s) => s.set_memory(memory, stats),
+        }
+    }
 }
 
 /// State of one simulation run.
@@ -267,6 +282,54 @@ impl Simulation {
                 return Err(SolverError::TooManySteps { t: self.t, steps: total });
             }
         }
+    }
+
+    /// Appends what determines the run from here on: time, state,
+    /// excitation, method and the solver's step-size memory. The model itself
+    /// follows from the parameters, which the caller stores.
+    pub fn encode(&self, w: &mut Writer) {
+        w.f64(self.t);
+        w.f64s(&self.y);
+        let e = &self.excitation;
+        for v in [e.x0, e.f, e.x.value, e.x.rate, e.x.t_ref, e.psi.value, e.psi.rate, e.psi.t_ref] {
+            w.f64(v);
+        }
+        w.u8(if self.method == Method::Stiff { 2 } else { 1 });
+        w.f64s(&self.solver.memory());
+        let s = self.solver.stats();
+        [s.accepted, s.rejected, s.rhs_evals].into_iter().for_each(|v| w.u64(v));
+    }
+
+    /// The simulation [`Self::encode`] wrote, for `params` and `tolerance`.
+    pub fn decode(r: &mut Reader, params: &Parameters, tolerance: f64) -> Result<Self, String> {
+        let t = r.f64()?;
+        let len = Model::new(params).layout().len();
+        let y = r.f64s(len, "state vector")?;
+        let mut v = [0.0; 8];
+        for x in &mut v {
+            *x = r.f64()?;
+        }
+        let input = |value, rate, t_ref| LinearInput { value, rate, t_ref };
+        let excitation = Excitation {
+            x0: v[0],
+            f: v[1],
+            x: input(v[2], v[3], v[4]),
+            psi: input(v[5], v[6], v[7]),
+        };
+        let method = match r.u8()? {
+            1 => Method::Explicit,
+            2 => Method::Stiff,
+            m => return Err(format!("unknown integration method {m}")),
+        };
+        let memory = r.f64s(if method == Method::Stiff { 3 } else { 2 }, "solver memory")?;
+        let stats = Stats { accepted: r.u64()?, rejected: r.u64()?, rhs_evals: r.u64()? };
+        if !(t.is_finite() && y.iter().chain(&v).chain(&memory).all(|x| x.is_finite())) {
+            return Err("non-finite time, state, excitation or step size".into());
+        }
+        let mut sim = Simulation::new(params, excitation, tolerance, t, method);
+        sim.y = y;
+        sim.solver.set_memory(&memory, stats);
+        Ok(sim)
     }
 
     /// Mechanical energy of the pendulum and fibres [J].

@@ -24,6 +24,16 @@ impl Values {
         Self { slots: VARIABLES.iter().map(|v| v.start.unwrap_or(f64::NAN)).collect() }
     }
 
+    /// All slots, in the order of [`VARIABLES`].
+    pub fn slots(&self) -> &[f64] {
+        &self.slots
+    }
+
+    /// Values from all slots (`None` unless one per variable).
+    pub fn from_slots(slots: Vec<f64>) -> Option<Self> {
+        (slots.len() == VARIABLES.len()).then_some(Self { slots })
+    }
+
     /// Value of the slot `index` of [`VARIABLES`].
     pub fn at(&self, index: usize) -> f64 {
         self.slots[index]

@@ -5,7 +5,8 @@
 //! panic crosses the C boundary. Failures are logged through the master's
 //! logger with the function name, what was wrong and how to fix it.
 
-use super::instance::{FmiError, FmiResult, Instance};
+use super::fmu_state;
+use super::instance::{FmiError, FmiResult, FmuState, Instance};
 use super::logger::{Category, Logger};
 use super::state_machine::{Call, ModelState};
 use super::types::*;
@@ -538,92 +539,175 @@ fn no_strings(vrs: FmiResult<&[Fmi2ValueReference]>) -> FmiResult {
 
 // ---------------------------------------------------------------- unsupported capabilities
 
+/// What an `fmi2FMUstate` points to: a tag that identifies states of this
+/// FMU, and the state.
+struct StateBox {
+    tag: u64,
+    state: FmuState,
+}
+
+/// "FPSTATE1": marks a live [`StateBox`]; cleared when it is freed.
+const STATE_TAG: u64 = 0x4650_5354_4154_4531;
+
+/// The state behind an `fmi2FMUstate` the FMU handed out.
+///
 /// # Safety
-/// `c` is NULL or a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetFMUstate(
-    c: Fmi2Component,
-    _state: *mut Fmi2FmuState,
-) -> Fmi2Status {
-    // SAFETY: `c` is a live instance by the FMI contract.
-    unsafe {
-        with_instance_ok(c, Call::GetFmuState, String::new, |_| unsupported("canGetAndSetFMUstate"))
+/// `ptr` is NULL or a pointer returned by this FMU's `fmi2GetFMUstate` or
+/// `fmi2DeSerializeFMUstate` and not freed.
+unsafe fn state_box<'a>(ptr: Fmi2FmuState) -> FmiResult<&'a mut StateBox> {
+    // SAFETY: NULL or a live StateBox by the contract of this function.
+    let b = unsafe { ptr.cast::<StateBox>().as_mut() }
+        .ok_or_else(|| FmiError::error("FMUstate is NULL"))?;
+    if b.tag != STATE_TAG {
+        return Err(FmiError::error(
+            "FMUstate is not a state of this FMU (freed, or from another FMU)",
+        ));
     }
+    Ok(b)
+}
+
+/// Stores `state` at `*out`: into the state already there, or a new one.
+///
+/// # Safety
+/// `out` is NULL or writable; `*out` is NULL or a live state of this FMU.
+unsafe fn store_state(out: *mut Fmi2FmuState, state: FmuState) -> FmiResult {
+    if out.is_null() {
+        return Err(FmiError::error("the FMUstate output pointer is NULL"));
+    }
+    // SAFETY: `out` is non-null and writable by the contract.
+    let existing = unsafe { *out };
+    if existing.is_null() {
+        let b = Box::new(StateBox { tag: STATE_TAG, state });
+        // SAFETY: as above.
+        unsafe { *out = Box::into_raw(b).cast() };
+    } else {
+        // SAFETY: `*out` is a live state of this FMU by the contract.
+        unsafe { state_box(existing) }?.state = state;
+    }
+    Ok(())
 }
 
 /// # Safety
-/// `c` is NULL or a live instance.
+/// `c` is NULL or a live instance; `state` is NULL or writable, `*state`
+/// NULL or a state of this FMU.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, _state: Fmi2FmuState) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
+    // SAFETY: pointer contract of this function.
+    let body = |i: &mut Instance| unsafe { store_state(state, i.fmu_state()) };
     // SAFETY: `c` is a live instance by the FMI contract.
-    unsafe {
-        with_instance_ok(c, Call::SetFmuState, String::new, |_| unsupported("canGetAndSetFMUstate"))
-    }
+    unsafe { with_instance_ok(c, Call::GetFmuState, String::new, body) }
 }
 
 /// # Safety
-/// `c` is NULL or a live instance.
+/// `c` is NULL or a live instance; `state` NULL or a state of this FMU.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
+    let body = |i: &mut Instance| {
+        // SAFETY: `state` is NULL or a live state of this FMU.
+        let b = unsafe { state_box(state) }?;
+        i.set_fmu_state(&b.state);
+        Ok(())
+    };
+    // SAFETY: `c` is a live instance by the FMI contract.
+    unsafe { with_instance_ok(c, Call::SetFmuState, String::new, body) }
+}
+
+/// # Safety
+/// `c` is NULL or a live instance; `state` is NULL or writable, `*state`
+/// NULL or a state of this FMU.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeFMUstate(
     c: Fmi2Component,
-    _state: *mut Fmi2FmuState,
+    state: *mut Fmi2FmuState,
 ) -> Fmi2Status {
+    let body = |_: &mut Instance| {
+        if state.is_null() {
+            return Err(FmiError::error("the FMUstate pointer is NULL"));
+        }
+        // SAFETY: non-null and writable by the contract.
+        let ptr = unsafe { *state };
+        if ptr.is_null() {
+            return Ok(()); // nothing to free, as the standard says
+        }
+        // SAFETY: a live state of this FMU by the contract.
+        let b = unsafe { state_box(ptr) }?;
+        b.tag = 0;
+        // SAFETY: created by Box::into_raw in store_state, freed once (tag cleared).
+        drop(unsafe { Box::from_raw(ptr.cast::<StateBox>()) });
+        // SAFETY: as above.
+        unsafe { *state = std::ptr::null_mut() };
+        Ok(())
+    };
     // SAFETY: `c` is a live instance by the FMI contract.
-    unsafe {
-        with_instance_ok(c, Call::FreeFmuState, String::new, |_| {
-            unsupported("canGetAndSetFMUstate")
-        })
-    }
+    unsafe { with_instance_ok(c, Call::FreeFmuState, String::new, body) }
 }
 
 /// # Safety
-/// `c` is NULL or a live instance.
+/// `c` is NULL or a live instance; `state` a state of this FMU; `size` NULL or writable.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     c: Fmi2Component,
-    _state: Fmi2FmuState,
-    _size: *mut usize,
+    state: Fmi2FmuState,
+    size: *mut usize,
 ) -> Fmi2Status {
+    let body = |_: &mut Instance| {
+        // SAFETY: `state` is NULL or a live state of this FMU.
+        let len = fmu_state::serialize(&unsafe { state_box(state) }?.state).len();
+        // SAFETY: `size` is NULL or writable.
+        unsafe { write_out(size, len) }
+    };
     // SAFETY: `c` is a live instance by the FMI contract.
-    unsafe {
-        with_instance_ok(c, Call::SerializedFmuStateSize, String::new, |_| {
-            unsupported("canSerializeFMUstate")
-        })
-    }
+    unsafe { with_instance_ok(c, Call::SerializedFmuStateSize, String::new, body) }
 }
 
 /// # Safety
-/// `c` is NULL or a live instance.
+/// `c` is NULL or a live instance; `state` a state of this FMU; `bytes`
+/// NULL or writable for `size` bytes.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SerializeFMUstate(
     c: Fmi2Component,
-    _state: Fmi2FmuState,
-    _bytes: *mut Fmi2Byte,
-    _size: usize,
+    state: Fmi2FmuState,
+    bytes: *mut Fmi2Byte,
+    size: usize,
 ) -> Fmi2Status {
+    let body = |_: &mut Instance| {
+        // SAFETY: `state` is NULL or a live state of this FMU.
+        let data = fmu_state::serialize(&unsafe { state_box(state) }?.state);
+        if size < data.len() {
+            return Err(FmiError::error(format!(
+                "size = {size} bytes, the state needs {} (fmi2SerializedFMUstateSize)",
+                data.len()
+            )));
+        }
+        // SAFETY: `bytes` is NULL or writable for `size` bytes.
+        let out = unsafe { slice_mut(bytes.cast::<u8>(), data.len(), "serializedState") }?;
+        out.copy_from_slice(&data);
+        Ok(())
+    };
     // SAFETY: `c` is a live instance by the FMI contract.
-    unsafe {
-        with_instance_ok(c, Call::SerializeFmuState, String::new, |_| {
-            unsupported("canSerializeFMUstate")
-        })
-    }
+    unsafe { with_instance_ok(c, Call::SerializeFmuState, String::new, body) }
 }
 
 /// # Safety
-/// `c` is NULL or a live instance.
+/// `c` is NULL or a live instance; `bytes` NULL or `size` readable bytes;
+/// `state` NULL or writable, `*state` NULL or a state of this FMU.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     c: Fmi2Component,
-    _bytes: *const Fmi2Byte,
-    _size: usize,
-    _state: *mut Fmi2FmuState,
+    bytes: *const Fmi2Byte,
+    size: usize,
+    state: *mut Fmi2FmuState,
 ) -> Fmi2Status {
+    let body = |_: &mut Instance| {
+        // SAFETY: `bytes` is NULL or `size` readable bytes.
+        let data = unsafe { slice(bytes.cast::<u8>(), size, "serializedState") }?;
+        let restored = fmu_state::deserialize(data)
+            .map_err(|e| FmiError::error(format!("the serialized state is refused: {e}")))?;
+        // SAFETY: pointer contract of this function.
+        unsafe { store_state(state, restored) }
+    };
     // SAFETY: `c` is a live instance by the FMI contract.
-    unsafe {
-        with_instance_ok(c, Call::DeSerializeFmuState, String::new, |_| {
-            unsupported("canSerializeFMUstate")
-        })
-    }
+    unsafe { with_instance_ok(c, Call::DeSerializeFmuState, String::new, body) }
 }
 
 /// # Safety

@@ -31,10 +31,10 @@ pub type FmiResult<T = ()> = Result<T, FmiError>;
 
 /// The experiment set up by `fmi2SetupExperiment`.
 #[derive(Clone, Copy, Debug, PartialEq)]
-struct Experiment {
-    tolerance: f64,
-    start_time: f64,
-    stop_time: Option<f64>,
+pub(crate) struct Experiment {
+    pub(crate) tolerance: f64,
+    pub(crate) start_time: f64,
+    pub(crate) stop_time: Option<f64>,
 }
 
 impl Default for Experiment {
@@ -68,17 +68,44 @@ impl std::fmt::Display for Num {
 pub struct Instance {
     pub logger: Logger,
     pub state: ModelState,
-    values: Values,
-    experiment: Experiment,
-    simulation: Option<Simulation>,
-    /// Set in Instantiated/InitializationMode when a value changed after the
-    /// simulation was last built from the values.
-    stale: bool,
-    terminated: bool,
+    run: Run,
     /// Test-only (feature `fault-injection`): a fault was injected already;
     /// faults are injected once per instance, so `fmi2Reset` can recover it.
     #[cfg(feature = "fault-injection")]
     pub fault_injected: bool,
+}
+
+/// Everything of an instance that its FMU state captures, but the state
+/// machine's state.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Run {
+    pub(crate) values: Values,
+    pub(crate) experiment: Experiment,
+    pub(crate) simulation: Option<Simulation>,
+    /// Set in Instantiated/InitializationMode when a value changed after the
+    /// simulation was last built from the values.
+    pub(crate) stale: bool,
+    pub(crate) terminated: bool,
+}
+
+impl Default for Run {
+    /// Right after `fmi2Instantiate`: start values, default experiment.
+    fn default() -> Self {
+        Self {
+            values: Values::start(),
+            experiment: Experiment::default(),
+            simulation: None,
+            stale: true,
+            terminated: false,
+        }
+    }
+}
+
+/// An FMU state (`fmi2FMUstate`): a copy of an instance without its logger.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FmuState {
+    pub(crate) state: ModelState,
+    pub(crate) run: Run,
 }
 
 impl Instance {
@@ -86,14 +113,22 @@ impl Instance {
         Self {
             logger,
             state: ModelState::Instantiated,
-            values: Values::start(),
-            experiment: Experiment::default(),
-            simulation: None,
-            stale: true,
-            terminated: false,
+            run: Run::default(),
             #[cfg(feature = "fault-injection")]
             fault_injected: false,
         }
+    }
+
+    /// `fmi2GetFMUstate`: a copy of everything but the logger.
+    pub fn fmu_state(&self) -> FmuState {
+        FmuState { state: self.state, run: self.run.clone() }
+    }
+
+    /// `fmi2SetFMUstate`: back to a copy taken by [`Self::fmu_state`].
+    pub fn set_fmu_state(&mut self, s: &FmuState) {
+        self.state = s.state;
+        self.run.clone_from(&s.run);
+        self.event(&format!("FMU state restored (state {})", s.state.name()));
     }
 
     /// Logs at the `logEvents` category.
@@ -104,11 +139,7 @@ impl Instance {
     /// `fmi2Reset`: back to the state right after `fmi2Instantiate`.
     pub fn reset(&mut self) {
         self.state = ModelState::Instantiated;
-        self.values = Values::start();
-        self.experiment = Experiment::default();
-        self.simulation = None;
-        self.stale = true;
-        self.terminated = false;
+        self.run = Run::default();
         self.event("reset to the instantiated state with start values");
     }
 
@@ -139,12 +170,12 @@ impl Instance {
                 )));
             }
         }
-        self.experiment =
+        self.run.experiment =
             Experiment { tolerance: tolerance.unwrap_or(DEFAULT_TOLERANCE), start_time, stop_time };
-        self.stale = true;
+        self.run.stale = true;
         self.event(&format!(
             "experiment: tolerance {} ({}), start {start_time} s, stop {}",
-            self.experiment.tolerance,
+            self.run.experiment.tolerance,
             if tolerance.is_some() { "from the master" } else { "default" },
             stop_time.map_or("undefined".into(), |s| format!("{s} s")),
         ));
@@ -153,7 +184,7 @@ impl Instance {
 
     /// Parameters from the current values, checked for consistency.
     fn parameters(&self) -> FmiResult<Parameters> {
-        let p = Parameters::from_values(&self.values);
+        let p = Parameters::from_values(&self.run.values);
         p.check().map_err(FmiError::error)?;
         Ok(p)
     }
@@ -162,23 +193,23 @@ impl Instance {
     fn rebuild(&mut self) -> FmiResult {
         let params = self.parameters()?;
         let input = |vr| LinearInput {
-            value: self.values.real(vr),
+            value: self.run.values.real(vr),
             rate: 0.0,
-            t_ref: self.experiment.start_time,
+            t_ref: self.run.experiment.start_time,
         };
         let excitation =
             Excitation { x0: params.x0, f: params.f, x: input(vr::X), psi: input(vr::PSI) };
         let sim = Simulation::new(
             &params,
             excitation,
-            self.experiment.tolerance,
-            self.experiment.start_time,
-            Method::from_parameter(self.values.integer(vr::SOLVER)),
+            self.run.experiment.tolerance,
+            self.run.experiment.start_time,
+            Method::from_parameter(self.run.values.integer(vr::SOLVER)),
         );
-        write_calculated_parameters(&params, &mut self.values);
-        sim.write_outputs(&mut self.values);
-        self.simulation = Some(sim);
-        self.stale = false;
+        write_calculated_parameters(&params, &mut self.run.values);
+        sim.write_outputs(&mut self.run.values);
+        self.run.simulation = Some(sim);
+        self.run.stale = false;
         Ok(())
     }
 
@@ -190,11 +221,11 @@ impl Instance {
     }
 
     pub fn exit_initialization_mode(&mut self) -> FmiResult {
-        if self.stale {
+        if self.run.stale {
             self.rebuild()?;
         }
         self.state = ModelState::StepComplete;
-        let p = Parameters::from_values(&self.values);
+        let p = Parameters::from_values(&self.run.values);
         self.event(&format!(
             "initialized: l_eq = {} m, l_v0 = {} m, f_natural = {} Hz; {} states, solver {}",
             p.l_eq(),
@@ -208,7 +239,7 @@ impl Instance {
 
     pub fn terminate(&mut self) {
         self.state = ModelState::Terminated;
-        if let Some(sim) = &self.simulation {
+        if let Some(sim) = &self.run.simulation {
             let s = sim.stats();
             self.event(&format!(
                 "terminated at t = {} s; solver: {} steps accepted, {} rejected, {} RHS evaluations",
@@ -222,7 +253,7 @@ impl Instance {
 
     /// The simulation, which exists from initialization on.
     fn simulation(&self) -> &Simulation {
-        self.simulation.as_ref().expect("simulation exists after initialization")
+        self.run.simulation.as_ref().expect("simulation exists after initialization")
     }
 
     pub fn do_step(&mut self, t: f64, h: f64) -> FmiResult<Status> {
@@ -253,7 +284,7 @@ impl Instance {
                 Num(now)
             )));
         }
-        if let Some(stop) = self.experiment.stop_time {
+        if let Some(stop) = self.run.experiment.stop_time {
             if t_end > stop + TIME_SLACK * stop.abs().max(1.0) {
                 return Err(FmiError::error(format!(
                     "a step to {} s would pass the stopTime {} s set in \
@@ -263,15 +294,15 @@ impl Instance {
                 )));
             }
         }
-        let sim = self.simulation.as_mut().expect("simulation exists after initialization");
+        let sim = self.run.simulation.as_mut().expect("simulation exists after initialization");
         match sim.advance(t_end) {
             Ok(()) => {
-                sim.write_outputs(&mut self.values);
+                sim.write_outputs(&mut self.run.values);
                 Ok(Status::Ok)
             }
             Err(e) => {
-                sim.write_outputs(&mut self.values);
-                self.terminated = true;
+                sim.write_outputs(&mut self.run.values);
+                self.run.terminated = true;
                 self.state = ModelState::StepFailed;
                 Err(FmiError {
                     status: Status::Discard,
@@ -295,7 +326,7 @@ impl Instance {
 
     /// `fmi2Terminated`: the simulation cannot go on.
     pub fn is_terminated(&self) -> bool {
-        self.terminated
+        self.run.terminated
     }
 
     /// Resolves value references of one type to indices into [`VARIABLES`].
@@ -319,18 +350,22 @@ impl Instance {
     pub fn get(&mut self, kind: Kind, vrs: &[u32], out: &mut [f64]) -> FmiResult {
         let mut indices = Vec::with_capacity(vrs.len());
         Self::resolve(kind, vrs, &mut indices)?;
-        if self.stale {
+        if self.run.stale {
             self.rebuild()?;
         }
         // Outputs that depend directly on inputs reflect inputs set since the step.
-        if let Some(sim) = &self.simulation {
-            sim.write_outputs(&mut self.values);
+        if let Some(sim) = &self.run.simulation {
+            sim.write_outputs(&mut self.run.values);
         }
         // Abuse-test fix: values the model leaves undefined (e.g. x_B with
         // f = 1.8e308 Hz, whose phase 2*pi*f*t overflows) were returned as NaN
         // with fmi2OK. Refuse them instead, naming the variable.
-        if let Some(&i) = indices.iter().find(|&&i| self.values.at(i).is_nan()) {
-            let t = self.simulation.as_ref().map_or(self.experiment.start_time, Simulation::time);
+        if let Some(&i) = indices.iter().find(|&&i| self.run.values.at(i).is_nan()) {
+            let t = self
+                .run
+                .simulation
+                .as_ref()
+                .map_or(self.run.experiment.start_time, Simulation::time);
             return Err(FmiError::error(format!(
                 "{} is undefined (NaN) at t = {} s for the current inputs and parameters; \
                  change them (e.g. smaller values) or call fmi2Reset",
@@ -339,7 +374,7 @@ impl Instance {
             )));
         }
         for (o, &i) in out.iter_mut().zip(&indices) {
-            *o = self.values.at(i);
+            *o = self.run.values.at(i);
         }
         Ok(())
     }
@@ -398,11 +433,11 @@ impl Instance {
             self.check_set(&VARIABLES[i], value).map_err(FmiError::error)?;
         }
         for (&i, &value) in indices.iter().zip(values) {
-            self.values.set_at(i, value);
+            self.run.values.set_at(i, value);
         }
         match self.state {
             ModelState::StepComplete => self.apply_to_running_simulation(),
-            _ => self.stale = true,
+            _ => self.run.stale = true,
         }
         Ok(())
     }
@@ -410,9 +445,9 @@ impl Instance {
     /// Carries inputs and tunable parameters set between steps into the
     /// running simulation.
     fn apply_to_running_simulation(&mut self) {
-        let v = &self.values;
+        let v = &self.run.values;
         let (x, psi, x0, f) = (v.real(vr::X), v.real(vr::PSI), v.real(vr::X0), v.real(vr::F));
-        let sim = self.simulation.as_mut().expect("simulation exists after initialization");
+        let sim = self.run.simulation.as_mut().expect("simulation exists after initialization");
         let t = sim.time();
         sim.excitation.x = LinearInput { value: x, rate: 0.0, t_ref: t };
         sim.excitation.psi = LinearInput { value: psi, rate: 0.0, t_ref: t };

@@ -96,6 +96,18 @@ impl Dopri5 {
         }
     }
 
+    /// The step-size memory that, with the state, determines the next steps
+    /// (`h`, the last error): what an FMU state must keep.
+    pub fn memory(&self) -> Vec<f64> {
+        vec![self.h, self.err_old]
+    }
+
+    /// Restores [`Self::memory`] and the counters.
+    pub fn set_memory(&mut self, memory: &[f64], stats: Stats) {
+        (self.h, self.err_old) = (memory[0], memory[1]);
+        self.stats = stats;
+    }
+
     /// Work counters since construction.
     pub fn stats(&self) -> Stats {
         self.stats

@@ -163,6 +163,18 @@ impl Rodas4 {
         }
     }
 
+    /// The step-size memory that, with the state, determines the next steps
+    /// (`h`, the last accepted step and its error): what an FMU state keeps.
+    pub fn memory(&self) -> Vec<f64> {
+        vec![self.h, self.h_acc, self.err_acc]
+    }
+
+    /// Restores [`Self::memory`] and the counters.
+    pub fn set_memory(&mut self, memory: &[f64], stats: Stats) {
+        (self.h, self.h_acc, self.err_acc) = (memory[0], memory[1], memory[2]);
+        self.stats = stats;
+    }
+
     /// Work counters since construction (`rhs_evals` includes the
     /// evaluations for finite-difference Jacobians and `∂f/∂t`).
     pub fn stats(&self) -> Stats {

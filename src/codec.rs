@@ -1,0 +1,102 @@
+//! A little-endian byte format for serialized FMU states: writer and a
+//! reader that reports truncation instead of panicking.
+
+/// Appends values to a byte buffer.
+#[derive(Default)]
+pub struct Writer {
+    pub bytes: Vec<u8>,
+}
+
+impl Writer {
+    pub fn u8(&mut self, v: u8) {
+        self.bytes.push(v);
+    }
+    pub fn u64(&mut self, v: u64) {
+        self.bytes.extend_from_slice(&v.to_le_bytes());
+    }
+    pub fn f64(&mut self, v: f64) {
+        self.bytes.extend_from_slice(&v.to_le_bytes());
+    }
+    /// A length-prefixed sequence.
+    pub fn f64s(&mut self, v: &[f64]) {
+        self.u64(v.len() as u64);
+        v.iter().for_each(|x| self.f64(*x));
+    }
+    pub fn bytes(&mut self, v: &[u8]) {
+        self.u64(v.len() as u64);
+        self.bytes.extend_from_slice(v);
+    }
+}
+
+/// Reads values back; every read checks the remaining length.
+pub struct Reader<'a> {
+    bytes: &'a [u8],
+}
+
+impl<'a> Reader<'a> {
+    pub fn new(bytes: &'a [u8]) -> Self {
+        Self { bytes }
+    }
+
+    fn take(&mut self, n: usize) -> Result<&'a [u8], String> {
+        if n > self.bytes.len() {
+            return Err(format!("truncated: {n} more bytes expected, {} left", self.bytes.len()));
+        }
+        let (head, rest) = self.bytes.split_at(n);
+        self.bytes = rest;
+        Ok(head)
+    }
+
+    pub fn u8(&mut self) -> Result<u8, String> {
+        Ok(self.take(1)?[0])
+    }
+    pub fn u64(&mut self) -> Result<u64, String> {
+        Ok(u64::from_le_bytes(self.take(8)?.try_into().expect("8 bytes")))
+    }
+    pub fn f64(&mut self) -> Result<f64, String> {
+        Ok(f64::from_le_bytes(self.take(8)?.try_into().expect("8 bytes")))
+    }
+    /// A length-prefixed sequence of exactly `expected` values.
+    pub fn f64s(&mut self, expected: usize, what: &str) -> Result<Vec<f64>, String> {
+        let n = self.u64()?;
+        if n != expected as u64 {
+            return Err(format!("{what}: {n} values where {expected} are expected"));
+        }
+        (0..expected).map(|_| self.f64()).collect()
+    }
+    pub fn bytes(&mut self) -> Result<&'a [u8], String> {
+        let n = self.u64()?;
+        self.take(usize::try_from(n).map_err(|_| "length out of range".to_string())?)
+    }
+    /// Bytes not read yet.
+    pub fn remaining(&self) -> usize {
+        self.bytes.len()
+    }
+}
+
+/// FNV-1a, 64 bit: the checksum of a serialized state.
+pub fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes
+        .iter()
+        .fold(0xcbf2_9ce4_8422_2325, |h, b| (h ^ u64::from(*b)).wrapping_mul(0x100_0000_01b3))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn round_trip_and_truncation() {
+        let mut w = Writer::default();
+        w.u8(7);
+        w.f64s(&[1.5, -0.0, f64::MAX]);
+        w.bytes(b"abc");
+        let mut r = Reader::new(&w.bytes);
+        assert_eq!(r.u8(), Ok(7));
+        assert_eq!(r.f64s(3, "x").unwrap(), vec![1.5, -0.0, f64::MAX]);
+        assert_eq!(r.bytes().unwrap(), b"abc");
+        assert_eq!(r.remaining(), 0);
+        assert!(Reader::new(&w.bytes[..5]).f64().unwrap_err().contains("truncated"));
+        assert!(Reader::new(&w.bytes[1..]).f64s(2, "x").unwrap_err().contains("3 values"));
+    }
+}
