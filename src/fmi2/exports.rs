@@ -735,17 +735,20 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     c: Fmi2Component,
-    _vr: *const Fmi2ValueReference,
-    _nvr: usize,
-    _order: *const Fmi2Integer,
-    _value: *const Fmi2Real,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    order: *const Fmi2Integer,
+    value: *const Fmi2Real,
 ) -> Fmi2Status {
+    let body = |i: &mut Instance| {
+        // SAFETY: each array holds `nvr` elements by the FMI contract.
+        let (vrs, orders, values) = unsafe {
+            (slice(vr, nvr, "vr")?, slice(order, nvr, "order")?, slice(value, nvr, "value")?)
+        };
+        i.set_input_derivatives(vrs, orders, values)
+    };
     // SAFETY: `c` is a live instance by the FMI contract.
-    unsafe {
-        with_instance_ok(c, Call::SetRealInputDerivatives, String::new, |_| {
-            unsupported("canInterpolateInputs")
-        })
-    }
+    unsafe { with_instance_ok(c, Call::SetRealInputDerivatives, || format!("nvr = {nvr}"), body) }
 }
 
 /// # Safety

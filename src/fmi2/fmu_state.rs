@@ -4,14 +4,15 @@
 //! ```text
 //! "FPSTATE\0" | version u64 | GUID (u64 length + bytes) | payload (u64 length + bytes) | FNV-1a-64 of payload
 //! payload: state machine state u8 | all variable values | tolerance, start, stop? |
-//!          stale u8 | terminated u8 | simulation? (see Simulation::encode)
+//!          stale u8 | terminated u8 | input rates x, ψ, given at? |
+//!          simulation? (see Simulation::encode)
 //! ```
 //!
 //! All numbers little-endian. Loading checks magic, version, GUID, lengths,
 //! checksum, and that every value lies in its declared range, so a state from
 //! another build, a truncated or a corrupted one is refused with a message.
 
-use super::instance::{Experiment, FmuState, Run};
+use super::instance::{Experiment, FmuState, InputRates, Run};
 use super::state_machine::ModelState;
 use crate::codec::{fnv1a, Reader, Writer};
 use crate::model_description::{Causality, GUID, VARIABLES};
@@ -36,6 +37,11 @@ pub fn serialize(state: &FmuState) -> Vec<u8> {
     p.f64(e.stop_time.unwrap_or(0.0));
     p.u8(run.stale as u8);
     p.u8(run.terminated as u8);
+    let r = run.rates;
+    p.f64(r.x);
+    p.f64(r.psi);
+    p.u8(r.given_at.is_some() as u8);
+    p.f64(r.given_at.unwrap_or(0.0));
     p.u8(run.simulation.is_some() as u8);
     if let Some(sim) = &run.simulation {
         sim.encode(&mut p);
@@ -94,6 +100,11 @@ fn decode_payload(r: &mut Reader) -> Result<FmuState, String> {
     let experiment =
         Experiment { tolerance, start_time, stop_time: (has_stop != 0).then_some(stop) };
     let (stale, terminated) = (r.u8()? != 0, r.u8()? != 0);
+    let (rx, rpsi, has_given, given) = (r.f64()?, r.f64()?, r.u8()?, r.f64()?);
+    if !(rx.is_finite() && rpsi.is_finite() && given.is_finite()) {
+        return Err("non-finite input derivatives".into());
+    }
+    let rates = InputRates { x: rx, psi: rpsi, given_at: (has_given != 0).then_some(given) };
     let simulation = match r.u8()? {
         0 => None,
         _ => {
@@ -105,7 +116,7 @@ fn decode_payload(r: &mut Reader) -> Result<FmuState, String> {
     if r.remaining() != 0 {
         return Err(format!("{} unexpected bytes in the payload", r.remaining()));
     }
-    Ok(FmuState { state, run: Run { values, experiment, simulation, stale, terminated } })
+    Ok(FmuState { state, run: Run { values, experiment, simulation, stale, terminated, rates } })
 }
 
 /// Parameters and inputs as `fmi2Set*` would accept them.

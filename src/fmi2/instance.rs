@@ -86,6 +86,29 @@ pub(crate) struct Run {
     /// simulation was last built from the values.
     pub(crate) stale: bool,
     pub(crate) terminated: bool,
+    /// Input derivatives from `fmi2SetRealInputDerivatives`.
+    pub(crate) rates: InputRates,
+}
+
+/// First derivatives of the inputs `x` and `ψ` and the communication point
+/// they were given at (`None`: before initialization). They move the inputs
+/// linearly from that point on, until an input is set at a later point.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct InputRates {
+    pub(crate) x: f64,
+    pub(crate) psi: f64,
+    pub(crate) given_at: Option<f64>,
+}
+
+impl InputRates {
+    /// The rates in force for inputs set at time `t` (`None`: at the start).
+    fn at(&self, t: Option<f64>) -> (f64, f64) {
+        if self.given_at == t {
+            (self.x, self.psi)
+        } else {
+            (0.0, 0.0)
+        }
+    }
 }
 
 impl Default for Run {
@@ -97,6 +120,7 @@ impl Default for Run {
             simulation: None,
             stale: true,
             terminated: false,
+            rates: InputRates::default(),
         }
     }
 }
@@ -192,13 +216,8 @@ impl Instance {
     /// Builds the simulation at the start time from the current values.
     fn rebuild(&mut self) -> FmiResult {
         let params = self.parameters()?;
-        let input = |vr| LinearInput {
-            value: self.run.values.real(vr),
-            rate: 0.0,
-            t_ref: self.run.experiment.start_time,
-        };
-        let excitation =
-            Excitation { x0: params.x0, f: params.f, x: input(vr::X), psi: input(vr::PSI) };
+        let (x, psi) = self.inputs(self.run.experiment.start_time, None);
+        let excitation = Excitation { x0: params.x0, f: params.f, x, psi };
         let sim = Simulation::new(
             &params,
             excitation,
@@ -436,7 +455,7 @@ impl Instance {
             self.run.values.set_at(i, value);
         }
         match self.state {
-            ModelState::StepComplete => self.apply_to_running_simulation(),
+            ModelState::StepComplete => self.apply_to_running_simulation(&indices),
             _ => self.run.stale = true,
         }
         Ok(())
@@ -444,13 +463,90 @@ impl Instance {
 
     /// Carries inputs and tunable parameters set between steps into the
     /// running simulation.
-    fn apply_to_running_simulation(&mut self) {
-        let v = &self.run.values;
-        let (x, psi, x0, f) = (v.real(vr::X), v.real(vr::PSI), v.real(vr::X0), v.real(vr::F));
+    fn apply_to_running_simulation(&mut self, set: &[usize]) {
+        let t = self.simulation().time();
+        let (x, psi) = self.inputs(t, Some(t));
+        let touched =
+            |r| set.iter().any(|&i| VARIABLES[i].kind == Kind::Real && VARIABLES[i].vr == r);
+        let (set_x, set_psi) = (touched(vr::X), touched(vr::PSI));
+        let (x0, f) = (self.run.values.real(vr::X0), self.run.values.real(vr::F));
         let sim = self.run.simulation.as_mut().expect("simulation exists after initialization");
-        let t = sim.time();
-        sim.excitation.x = LinearInput { value: x, rate: 0.0, t_ref: t };
-        sim.excitation.psi = LinearInput { value: psi, rate: 0.0, t_ref: t };
+        if set_x {
+            sim.excitation.x = x;
+        }
+        if set_psi {
+            sim.excitation.psi = psi;
+        }
         sim.set_harmonic(x0, f);
+    }
+
+    /// The inputs `x`, `ψ` as set, moving from time `t` with the rates
+    /// given at `given_at`.
+    fn inputs(&self, t: f64, given_at: Option<f64>) -> (LinearInput, LinearInput) {
+        let (rx, rpsi) = self.run.rates.at(given_at);
+        let input = |vr, rate| LinearInput { value: self.run.values.real(vr), rate, t_ref: t };
+        (input(vr::X, rx), input(vr::PSI, rpsi))
+    }
+
+    /// `fmi2SetRealInputDerivatives`: first derivatives of `x` and `ψ`.
+    pub fn set_input_derivatives(
+        &mut self,
+        vrs: &[u32],
+        orders: &[i32],
+        rates: &[f64],
+    ) -> FmiResult {
+        let mut new = self.run.rates;
+        for ((&r, &order), &rate) in vrs.iter().zip(orders).zip(rates) {
+            let name = match r {
+                vr::X => "x",
+                vr::PSI => "psi",
+                _ => {
+                    return Err(FmiError::error(format!(
+                    "value reference {r} is not a Real input; the inputs are x ({}) and psi ({})",
+                    vr::X,
+                    vr::PSI
+                )))
+                }
+            };
+            if order != 1 {
+                return Err(FmiError::error(format!(
+                    "order {order} for {name}: only first derivatives are interpolated (order = 1)"
+                )));
+            }
+            if !rate.is_finite() {
+                return Err(FmiError::error(format!(
+                    "the derivative of {name} = {rate} is not finite"
+                )));
+            }
+            *(if r == vr::X { &mut new.x } else { &mut new.psi }) = rate;
+        }
+        match self.state {
+            ModelState::StepComplete => {
+                let sim =
+                    self.run.simulation.as_mut().expect("simulation exists after initialization");
+                let t = sim.time();
+                if new.given_at != Some(t) {
+                    // Rates given at an earlier point expire: only those given now apply.
+                    new.x = if vrs.contains(&vr::X) { new.x } else { 0.0 };
+                    new.psi = if vrs.contains(&vr::PSI) { new.psi } else { 0.0 };
+                }
+                new.given_at = Some(t);
+                // From the inputs' present values, so they stay continuous.
+                let from = |u: &LinearInput, rate| LinearInput { value: u.at(t).0, rate, t_ref: t };
+                if vrs.contains(&vr::X) {
+                    sim.excitation.x = from(&sim.excitation.x, new.x);
+                }
+                if vrs.contains(&vr::PSI) {
+                    sim.excitation.psi = from(&sim.excitation.psi, new.psi);
+                }
+                self.run.rates = new;
+            }
+            _ => {
+                new.given_at = None;
+                self.run.rates = new;
+                self.run.stale = true;
+            }
+        }
+        Ok(())
     }
 }
