@@ -251,19 +251,8 @@ mod tests {
     use super::*;
     use crate::physics::parameters::Parameters;
     use crate::simulation::Rhs;
+    use crate::solver::test_systems::Rng;
     use crate::solver::{Dopri5, Outcome, Rodas4, SolverError, Tolerance};
-
-    /// xorshift64*: reproducible pseudo-random numbers in [-1, 1).
-    struct Rng(u64);
-    impl Rng {
-        fn next(&mut self) -> f64 {
-            self.0 ^= self.0 >> 12;
-            self.0 ^= self.0 << 25;
-            self.0 ^= self.0 >> 27;
-            let r = self.0.wrapping_mul(0x2545_f491_4f6c_dd1d);
-            (r >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-        }
-    }
 
     /// The branches eq. 2 selects at `(t, y)`.
     fn branches(m: &Model, exc: &Excitation, t: f64, y: &[f64]) -> Vec<bool> {

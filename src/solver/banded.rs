@@ -437,19 +437,8 @@ impl SecondOrder {
 
 #[cfg(test)]
 mod tests {
+    use super::super::test_systems::Rng;
     use super::*;
-
-    /// xorshift64*: reproducible pseudo-random numbers in [-1, 1).
-    struct Rng(u64);
-    impl Rng {
-        fn next(&mut self) -> f64 {
-            self.0 ^= self.0 >> 12;
-            self.0 ^= self.0 << 25;
-            self.0 ^= self.0 >> 27;
-            let r = self.0.wrapping_mul(0x2545_f491_4f6c_dd1d);
-            (r >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-        }
-    }
 
     fn random_banded(rng: &mut Rng, n: usize, kl: usize, ku: usize, dominance: f64) -> Banded {
         let mut a = Banded::new(n, kl, ku);

@@ -19,7 +19,7 @@ pub mod dopri5;
 pub mod events;
 pub mod rodas4;
 #[cfg(test)]
-mod test_systems;
+pub(crate) mod test_systems;
 
 pub use banded::{Banded, SecondOrder};
 pub use dopri5::Dopri5;

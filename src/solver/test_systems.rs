@@ -1,4 +1,5 @@
-//! Small ODEs with known solutions, shared by the solvers' tests.
+//! Small ODEs with known solutions and a reproducible random source, shared
+//! by the solvers' and the model's tests.
 
 use super::OdeSystem;
 
@@ -36,5 +37,18 @@ pub struct Blowup;
 impl OdeSystem for Blowup {
     fn rhs(&self, _t: f64, y: &[f64], dy: &mut [f64]) {
         dy[0] = y[0] * y[0];
+    }
+}
+
+/// xorshift64*: reproducible pseudo-random numbers in [-1, 1).
+pub struct Rng(pub u64);
+
+impl Rng {
+    pub fn next(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        let r = self.0.wrapping_mul(0x2545_f491_4f6c_dd1d);
+        (r >> 11) as f64 / (1u64 << 52) as f64 - 1.0
     }
 }
