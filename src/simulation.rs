@@ -354,8 +354,9 @@ impl Simulation {
         ] {
             values.set_real(vr, value);
         }
+        let ends = self.model.ends(exc, t, y);
         for p in &self.point_outputs {
-            let point = self.model.fibre_point(exc, t, y, p.fibre, p.i);
+            let point = self.model.fibre_point(y, &ends, p.fibre, p.i);
             values.set_at(p.slot, point[p.axis]);
         }
     }

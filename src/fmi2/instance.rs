@@ -314,13 +314,10 @@ impl Instance {
             }
         }
         let sim = self.run.simulation.as_mut().expect("simulation exists after initialization");
+        // Outputs are derived from the state when read (`get`), not here.
         match sim.advance(t_end) {
-            Ok(()) => {
-                sim.write_outputs(&mut self.run.values);
-                Ok(Status::Ok)
-            }
+            Ok(()) => Ok(Status::Ok),
             Err(e) => {
-                sim.write_outputs(&mut self.run.values);
                 self.run.terminated = true;
                 self.state = ModelState::StepFailed;
                 Err(FmiError {

@@ -32,7 +32,7 @@ use super::pendulum::{attachment, gravity_moment, moment};
 use crate::solver::events::side;
 
 /// Position and velocity of a node.
-type Node = (Vec2, Vec2);
+pub type Node = (Vec2, Vec2);
 
 /// Where each state lives in the state vector.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -257,13 +257,18 @@ impl Model {
         state
     }
 
+    /// The end nodes of both chains at `(t, y)`: D and the anchors B, C.
+    pub fn ends(&self, exc: &Excitation, t: f64, y: &[f64]) -> (Node, [Node; 2]) {
+        let pend = self.layout.pendulum();
+        (attachment(self.p.d, y[pend], y[pend + 1]), self.anchors(exc, t))
+    }
+
     /// The point of fibre `f` at the fraction `i/11` of its `n + 1`
     /// segments from D: node `i(n+1)/11` when that is whole (with `n = 10`
     /// the masses), else linearly interpolated between its neighbours.
-    pub fn fibre_point(&self, exc: &Excitation, t: f64, y: &[f64], f: usize, i: usize) -> Vec2 {
-        let pend = self.layout.pendulum();
-        let d = attachment(self.p.d, y[pend], y[pend + 1]);
-        let anchor = self.anchors(exc, t)[f];
+    /// `ends` from [`Self::ends`].
+    pub fn fibre_point(&self, y: &[f64], ends: &(Node, [Node; 2]), f: usize, i: usize) -> Vec2 {
+        let (d, anchor) = (ends.0, ends.1[f]);
         let scaled = i * (self.layout.n + 1);
         let (j, rem) = (scaled / 11, scaled % 11);
         let a = self.node(f, j, y, d, anchor).0;
@@ -356,7 +361,7 @@ mod tests {
                 (s.length[0] - p.l_eq()).abs() < 1e-12 && (s.length[1] - p.l_eq()).abs() < 1e-12
             );
             // Fraction 1/11 of the segments lies 1/11 of the way from D to B.
-            let q = m.fibre_point(&e, 0.0, &y, 0, 1);
+            let q = m.fibre_point(&y, &m.ends(&e, 0.0, &y), 0, 1);
             assert!((q[0] - p.a / 11.0).abs() < 1e-12 && (q[1] - p.d * 10.0 / 11.0).abs() < 1e-12);
         }
     }
