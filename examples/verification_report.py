@@ -823,7 +823,7 @@ def render(d: Data) -> str:
         f"0–{PROFILE.stop_time:g} s from rest, communication step {pc.STEP:g} s, tolerance {pc.TOLERANCE:g} (the "
         "paper's), automatic solver, 10 point masses per fibre of steel wire unless said otherwise; the extremes of "
         "φ are taken over every communication point; |φ| > 90° counts as flipped. Preloads are `F_pre_paper` (the "
-        "segment convention: static tension 11 × the quoted value, README). Grids: "
+        "segment convention: static tension 11 × the quoted value, [model.md](../model.md#preload-two-conventions)). Grids: "
         f"0.1–10 Hz: {grid_text(PROFILE.low)}; above 10 Hz: {grid_text(PROFILE.high)} "
         f"(mass family: {grid_text(PROFILE.mass_high)}); windows: "
         + "; ".join(f"{k} {grid_text(v)}" for k, v in PROFILE.windows.items())
@@ -905,7 +905,7 @@ def render(d: Data) -> str:
         "`tests/python/reference_model.py` (massless, DOP853 at 1e-10 with the slack/taut switches as events) and "
         "`tests/python/reference_point_mass.py` (point masses, DOP853 at 1e-10), written from the specification, "
         "sharing no code with the FMU; φ compared at every 1 ms point. The point-mass runs are short: the fibres' "
-        "transverse modes are undamped and late times are not converged in any method (README, integrator study)."
+        "transverse modes are undamped and late times are not converged in any method ([solver.md](../solver.md#why-these-methods-the-prototype-study))."
     )
     w("")
     out.extend(crosscheck_table(d))

@@ -3,7 +3,7 @@
   fmiVersion="2.0"
   modelName="PdController"
   guid="{f72982c9-0343-4eba-a1d4-c0bec74ed84d}"
-  description="PD law with actuator saturation, x = clamp(-(Kp*phi + Kd*omega), -x_max, x_max), that stabilises FibrePendulum through its input x (the anchors' common displacement); the gains are designed from the pendulum's linearised model (README, section Closed loop)"
+  description="PD law with actuator saturation, x = clamp(-(Kp*phi + Kd*omega), -x_max, x_max), that stabilises FibrePendulum through its input x (the anchors' common displacement); the gains are designed from the pendulum's linearised model (docs/examples.md, section Closed loop)"
   author="FibrePendulum developers"
   version="0.1.0"
   license="MIT OR Apache-2.0"

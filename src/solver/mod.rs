@@ -4,7 +4,7 @@
 //! struct (step-size proposal, controller history, preallocated stage
 //! buffers): stopping exactly at every communication point costs it nothing,
 //! and snapshotting it is a copy. The choice follows the measurements in
-//! `shared/notes/integrator-study.md`: for this non-smooth, moderately stiff
+//! prototype study in `docs/solver.md`: for this non-smooth, moderately stiff
 //! model an explicit embedded Runge–Kutta pair beats implicit and multistep
 //! codes by 3–4x at the paper's tolerance.
 //!

@@ -7,8 +7,8 @@ runs the Co-Simulation FMU from 0 to ``stop`` with the communication step
 variable's type: float, int for Integer, bool for Boolean), and returns the
 outputs after each fmi2DoStep (k = 1 .. N, N = stop/step).  ``x_input(t)``,
 when given, is set as the input ``x`` at each communication point t_k = k*step
-before the step from t_k (all three masters do it that way, see the README's
-table of masters); it is evaluated on that nominal grid, not on a master's
+before the step from t_k (all three masters do it that way, see the table
+of docs/masters.md); it is evaluated on that nominal grid, not on a master's
 own clock, so every master sets bit-identical input values.  x(t_0) is also
 a start value (set before fmi2ExitInitializationMode): the point-mass fibres
 start on the straight lines to the anchors displaced by it.  fmpy does that by
@@ -161,7 +161,7 @@ MASTERS = {"fmpy": run_fmpy, "libcosim": run_libcosim, "ecos": run_ecos}
 
 
 # ---------------------------------------------------------------------------
-# what each master passes to the FMU (observed, see the README's table)
+# what each master passes to the FMU (observed, see the table of docs/masters.md)
 
 
 @dataclasses.dataclass(frozen=True)

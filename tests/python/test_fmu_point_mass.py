@@ -3,7 +3,7 @@ wire) against the independent numpy implementation reference_point_mass.py.
 
 Early times only: the fibres' transverse modes are undamped and the motion
 is sensitive to every rounding, so late-time values of the point-mass model
-are not converged at practical tolerances in any method (integrator study);
+are not converged at practical tolerances in any method (docs/solver.md, the prototype study);
 over the first 0.5 s both converge."""
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """The FMU in three independent FMI masters: fmpy, libcosim (Open Simulation
 Platform, libcosimpy) and Ecos (ecospy), on the same cases (masters.py).
 
-What the masters do differently (README, "Other masters: libcosim and Ecos"):
+What the masters do differently (docs/masters.md, "libcosim and Ecos"):
 libcosim and Ecos pass no tolerance (the FMU then uses its default 1e-4,
 which fmpy is given here) and no stop time, and each master has its own
 clock: fmpy t_k = k h, libcosim integer nanoseconds, Ecos t_{k+1} = t_k + h.

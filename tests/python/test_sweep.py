@@ -169,7 +169,7 @@ def free_port() -> int:
 @pytest.fixture()
 def external_scheduler():
     """A ``dask scheduler`` and one ``dask worker`` started as separate
-    processes, as a user starts them on a cluster (README); their address."""
+    processes, as a user starts them on a cluster (docs/examples.md); their address."""
     dask = Path(sys.executable).with_name("dask")
     address = f"tcp://127.0.0.1:{free_port()}"
     common = ("--no-dashboard",)

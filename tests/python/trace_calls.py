@@ -8,7 +8,7 @@ and prints each call with its key arguments (instantiate: name, resource
 location, loggingOn; setup: tolerance and stop time; doStep: t, h; set*: the
 first value reference and value), interleaved with the master's own log of
 the FMU's messages (libcosim at trace level, Ecos at debug level).  This is
-how the README's table of masters was observed.
+how the table of masters in docs/masters.md was observed.
 """
 
 from __future__ import annotations

@@ -1,5 +1,6 @@
-"""The README's variable table matches modelDescription.xml (names, causality,
-units and start values), so the documentation cannot drift from the interface."""
+"""The variable table of docs/model.md matches modelDescription.xml (names,
+causality, units and start values), so the documentation cannot drift from the
+interface."""
 
 from __future__ import annotations
 
@@ -8,6 +9,7 @@ import re
 import xml.etree.ElementTree as ET
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
+DOC = ROOT / "docs" / "model.md"
 
 
 def xml_variables() -> dict:
@@ -20,9 +22,9 @@ def xml_variables() -> dict:
     return out
 
 
-def readme_rows() -> dict:
+def documented_rows() -> dict:
     rows = {}
-    for line in (ROOT / "README.md").read_text().splitlines():
+    for line in DOC.read_text(encoding="utf-8").splitlines():
         m = re.match(r"^\| `([^`]+)`(?:, `[^`]+`)*(?: , i = 1..10| *[^|]*)? \| ([^|]+) \| ([^|]*) \| ([^|]*) \|", line)
         if m:
             causality = m.group(2).split(" (")[0].strip()
@@ -31,10 +33,11 @@ def readme_rows() -> dict:
 
 
 def test_every_scalar_variable_is_documented_as_declared():
-    xml, rows = xml_variables(), readme_rows()
+    xml, rows = xml_variables(), documented_rows()
+    assert rows, f"no variable table found in {DOC}"
     for name, declared in xml.items():
         key = "fibre1.x[i]" if name.startswith("fibre") else name
-        assert key in rows, f"{name} missing from the README table"
+        assert key in rows, f"{name} missing from the table in {DOC}"
         if key == name:
-            assert rows[name] == declared, f"{name}: README {rows[name]} vs XML {declared}"
-    assert set(rows) - {"fibre1.x[i]"} <= set(xml), "README documents variables the FMU lacks"
+            assert rows[name] == declared, f"{name}: docs/model.md {rows[name]} vs XML {declared}"
+    assert set(rows) - {"fibre1.x[i]"} <= set(xml), "docs/model.md documents variables the FMU lacks"
