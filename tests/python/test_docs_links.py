@@ -1,10 +1,13 @@
 """Every relative link in the repository's Markdown (README.md, docs/, ...)
 resolves: the file or directory exists and, for a link with a #fragment into a
-Markdown file, that file has a heading with that anchor (GitHub's rule). Moving
-or renaming a documented file then fails here instead of leaving a dead link."""
+Markdown file, that file has a heading with that anchor (GitHub's rule). And
+every repository path the prose names in backticks (`src/solver/dopri5.rs`,
+`tests/abuse_*.rs`) exists. Moving or renaming a documented file then fails
+here instead of leaving a dead reference."""
 
 from __future__ import annotations
 
+import glob
 import pathlib
 import re
 import unicodedata
@@ -23,6 +26,11 @@ FENCE = re.compile(r"^(```|~~~).*?^\1[ \t]*$", re.M | re.S)
 CODE_SPAN = re.compile(r"`[^`\n]*`")
 INLINE = re.compile(r"!?\[(?:[^\]\\]|\\.)*\]\(\s*<?([^)\s>]+)>?(?:\s+\"[^\"]*\")?\s*\)")
 REFERENCE = re.compile(r"^\s{0,3}\[[^\]]+\]:\s*<?(\S+?)>?(?:\s+\"[^\"]*\")?\s*$", re.M)
+# A code span whose first word starts with one of these names a repository path
+# (relative to the root, the docs' convention); generated ones are not checked.
+REPO_TOP = ("src/", "tests/", "examples/", "benches/", "fuzz/", "fmu-build/", "modelDescription/", "docs/", ".ci/")
+REPO_FILES = ("build.rs", "Cargo.toml", "Cargo.lock", "README.md", "ARCHITECTURE.md")
+GENERATED = ("fuzz/artifacts/", "fuzz/corpus/")
 HEADING = re.compile(r"^\s{0,3}#{1,6}\s+(.*?)\s*#*\s*$", re.M)
 
 
@@ -82,6 +90,30 @@ def broken_links(path: pathlib.Path) -> list[str]:
         elif fragment and dest.suffix == ".md" and unquote(fragment) not in anchors(dest):
             problems.append(f"{target}: no heading with the anchor #{fragment} in {dest.name}")
     return problems
+
+
+def missing_paths(text: str) -> list[str]:
+    """Repository paths named in code spans (outside fenced blocks) that match no file."""
+    missing = []
+    for span in re.findall(r"`([^`\n]+)`", FENCE.sub("", text)):
+        words = span.split()
+        first = words[0].split("::")[0] if words else ""
+        if not (first.startswith(REPO_TOP) or first in REPO_FILES) or first.startswith(GENERATED):
+            continue
+        if first not in PENDING and not glob.glob(str(ROOT / first)):
+            missing.append(first)
+    return missing
+
+
+@pytest.mark.parametrize("path", markdown_files(), ids=lambda p: str(p.relative_to(ROOT)))
+def test_named_repository_paths_exist(path):
+    missing = missing_paths(path.read_text(encoding="utf-8"))
+    assert not missing, f"{path.relative_to(ROOT)} names files that do not exist: {missing}"
+
+
+def test_the_path_check_sees_a_missing_file():
+    text = "`src/solver/` `tests/abuse_*.rs` `build.rs` `src/solver/nope.rs` `fuzz/artifacts/x/` `target/fmu/X.fmu`"
+    assert missing_paths(text) == ["src/solver/nope.rs"]
 
 
 @pytest.mark.parametrize("path", markdown_files(), ids=lambda p: str(p.relative_to(ROOT)))
