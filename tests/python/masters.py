@@ -22,6 +22,12 @@ Masters:
 * Ecos (ecospy 0.7.2): passes no tolerance.
 The FMU falls back to 1e-4 without a tolerance, so ``TOLERANCE`` = 1e-4 is
 what fmpy is given here: then all three solve with the same tolerance.
+
+The same adapters serve other FMUs and the cross-check importers
+(examples/cross_check.py): ``outputs`` names the variables to record,
+``inputs`` maps input names to functions of t (``x_input`` is
+``inputs={"x": x_input}``), ``instance`` names the instance, and
+``with_start=True`` records the outputs at t_0 too (after initialization).
 """
 
 from __future__ import annotations
@@ -37,21 +43,34 @@ OUTPUTS = ("phi", "F_v1", "F_v2", "x_B")
 
 @dataclasses.dataclass(frozen=True)
 class Samples:
-    """Outputs at the communication points t_1 .. t_N (the master's time)."""
+    """Outputs at the communication points t_1 .. t_N (the master's time; t_0 .. t_N
+    with ``with_start``): ``values[name]``, also readable as ``samples.name``."""
 
     t: np.ndarray
-    phi: np.ndarray
-    F_v1: np.ndarray
-    F_v2: np.ndarray
-    x_B: np.ndarray
+    values: dict
+
+    def __getattr__(self, name: str) -> np.ndarray:
+        try:
+            return self.__dict__["values"][name]
+        except KeyError:
+            raise AttributeError(name) from None
 
     @classmethod
-    def from_rows(cls, t, rows) -> "Samples":
-        cols = np.asarray(rows, dtype=np.float64).reshape(-1, len(OUTPUTS)).T
-        return cls(np.asarray(t, dtype=np.float64), *cols)
+    def from_rows(cls, t, rows, names=OUTPUTS) -> "Samples":
+        cols = np.asarray(rows, dtype=np.float64).reshape(-1, len(names)).T
+        return cls(np.asarray(t, dtype=np.float64), dict(zip(names, cols)))
 
 
 XInput = Optional[Callable[[float], float]]
+Inputs = Optional[dict]  # input name -> function of t
+
+
+def input_functions(x_input: XInput, inputs: Inputs) -> dict:
+    """The driven inputs by name: ``inputs``, plus ``x`` from ``x_input``."""
+    functions = dict(inputs or {})
+    if x_input is not None:
+        functions["x"] = x_input
+    return functions
 
 
 def steps(step: float, stop: float) -> int:
@@ -69,34 +88,45 @@ def nominal_inputs(x_input: XInput, step: float, n: int) -> Optional[np.ndarray]
 
 
 def run_fmpy(fmu, params: dict, step: float, stop: float, x_input: XInput = None,
-             tolerance: float = TOLERANCE) -> Samples:
+             tolerance: float = TOLERANCE, *, inputs: Inputs = None, signal=None, outputs=OUTPUTS,
+             fmi_type: Optional[str] = None, with_start: bool = False) -> Samples:
     """fmpy's simulate_fmu: one fmi2DoStep per output_interval; an input
     signal sampled at the communication points is set exactly at them (its
-    linear interpolation is evaluated at the sample times)."""
+    linear interpolation is evaluated at the sample times).  ``signal``, a
+    structured array (time, inputs...), is passed to fmpy as it is instead,
+    e.g. a cross-check _in.csv with repeated time stamps at its jumps, which
+    fmpy applies right-continuously (after the event), also in Model Exchange
+    (``fmi_type="ModelExchange"``, fmpy's CVODE at ``tolerance``)."""
     from fmpy import simulate_fmu
 
     n = steps(step, stop)
-    signal = None
-    xs = nominal_inputs(x_input, step, n + 1)
-    if xs is not None:
-        signal = np.zeros(n + 1, dtype=[("time", np.float64), ("x", np.float64)])
+    functions = input_functions(x_input, inputs)
+    if signal is None and functions:
+        signal = np.zeros(n + 1, dtype=[("time", np.float64)] + [(name, np.float64) for name in functions])
         signal["time"] = grid_clock(step, n)[0]  # fmpy's own communication points
-        signal["x"] = xs
+        for name, function in functions.items():
+            signal[name] = nominal_inputs(function, step, n + 1)
     res = simulate_fmu(str(fmu), stop_time=stop, output_interval=step, relative_tolerance=tolerance,
-                       start_values=dict(params), input=signal, output=list(OUTPUTS))
-    return Samples.from_rows(res["time"][1:], np.column_stack([res[name][1:] for name in OUTPUTS]))
+                       start_values=dict(params), input=signal, output=list(outputs), fmi_type=fmi_type)
+    first = 0 if with_start else 1
+    return Samples.from_rows(res["time"][first:], np.column_stack([res[name][first:] for name in outputs]), outputs)
 
 
-def start_values(params: dict, x_input: XInput, x_start: bool) -> dict:
-    """params, plus x = x(t_0) when the input is driven and x_start is set."""
-    return {**params, "x": float(x_input(0.0))} if x_input is not None and x_start else dict(params)
+def start_values(params: dict, functions: dict, x_start: bool) -> dict:
+    """params, plus each driven input's value at t_0 when x_start is set."""
+    if not x_start:
+        return dict(params)
+    return {**params, **{name: float(function(0.0)) for name, function in functions.items()}}
 
 
 def run_libcosim(fmu, params: dict, step: float, stop: float, x_input: XInput = None,
-                 x_start: bool = True) -> Samples:
+                 x_start: bool = True, *, inputs: Inputs = None, outputs=OUTPUTS, instance: str = "pendulum",
+                 with_start: bool = False) -> Samples:
     """libcosim's fixed-step execution (time in integer nanoseconds); start
-    values as initial values, the input through an override manipulator,
-    outputs from a last-value observer after each step."""
+    values as initial values, the inputs through an override manipulator,
+    outputs from a last-value observer after each step (at t_0 from a time
+    series, whose step 0 holds the values after initialization)."""
+    from libcosimpy.CosimEnums import CosimVariableType
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimManipulator import CosimManipulator
     from libcosimpy.CosimObserver import CosimObserver
@@ -105,7 +135,7 @@ def run_libcosim(fmu, params: dict, step: float, stop: float, x_input: XInput = 
     n = steps(step, stop)
     step_ns = round(step * 1e9)
     execution = CosimExecution.from_step_size(step_ns)
-    slave = CosimLocalSlave(fmu_path=str(fmu), instance_name="pendulum")
+    slave = CosimLocalSlave(fmu_path=str(fmu), instance_name=instance)
     index = execution.add_local_slave(slave)
     observer = CosimObserver.create_last_value()
     manipulator = CosimManipulator.create_override()
@@ -114,47 +144,76 @@ def run_libcosim(fmu, params: dict, step: float, stop: float, x_input: XInput = 
     vr = {v.name.decode(): v.reference for v in execution.slave_variables(index)}
     setters = {bool: execution.boolean_initial_value, int: execution.integer_initial_value,
                float: execution.real_initial_value}
-    for name, value in start_values(params, x_input, x_start).items():
+    functions = input_functions(x_input, inputs)
+    for name, value in start_values(params, functions, x_start).items():
         if not setters[type(value)](index, vr[name], value):
             raise RuntimeError(f"libcosim refused the initial value {name} = {value!r}")
-    out_vrs = [vr[name] for name in OUTPUTS]
-    xs = nominal_inputs(x_input, step, n)
+    out_vrs = [vr[name] for name in outputs]
+    series = None
+    if with_start:
+        series = CosimObserver.create_time_series()
+        execution.add_observer(series)
+        for reference in out_vrs:
+            series.start_time_series(index, reference, CosimVariableType.REAL)
+    in_vrs = [vr[name] for name in functions]
+    xs = np.array([nominal_inputs(function, step, n) for function in functions.values()]).T
     t, rows = [], []
     for k in range(n):
-        if xs is not None and not manipulator.slave_real_values(index, [vr["x"]], [xs[k]]):
-            raise RuntimeError("libcosim: could not override x")
+        if in_vrs and not manipulator.slave_real_values(index, in_vrs, [float(v) for v in xs[k]]):
+            raise RuntimeError(f"libcosim: could not override {list(functions)}")
         if not execution.step(1):
             raise RuntimeError(f"libcosim: step {k} failed: {execution.status()}")
+        if series is not None and k == 0:
+            t.append(0.0)
+            rows.append([initial_sample(series, index, reference) for reference in out_vrs])
         t.append(execution.status().current_time / 1e9)
         rows.append(observer.last_real_values(index, out_vrs))
-    return Samples.from_rows(t, rows)
+    return Samples.from_rows(t, rows, outputs)
+
+
+def initial_sample(series, index: int, reference: int) -> float:
+    """The value of step 0 (after initialization) from a libcosim time series.
+    libcosimpy 0.0.6 trims an answer by the number of zero step numbers in it
+    (examples/closed_loop_cosim.samples), so ask for two samples from step 0."""
+    times, step_numbers, values = series.time_series_real_samples(index, reference, 0, 2)
+    if not times or times[0] != 0 or step_numbers[0] != 0:
+        raise RuntimeError(f"libcosim: no sample of step 0 for value reference {reference}")
+    return values[0]
 
 
 def run_ecos(fmu, params: dict, step: float, stop: float, x_input: XInput = None,
-             x_start: bool = True) -> Samples:
+             x_start: bool = True, *, inputs: Inputs = None, outputs=OUTPUTS, instance: str = "pendulum",
+             with_start: bool = False) -> Samples:
     """Ecos' fixed-step simulation; start values as a parameter set (applied
-    in initialization mode), the input set before each step, outputs read
-    after it, variables named ``instance::variable``."""
+    in initialization mode), the inputs set before each step, outputs read
+    after it (and after initialization), variables named ``instance::variable``."""
     from ecospy import EcosSimulation, EcosSimulationStructure
 
     n = steps(step, stop)
     structure = EcosSimulationStructure()
-    structure.add_model("pendulum", str(fmu))
+    structure.add_model(instance, str(fmu))
+    functions = input_functions(x_input, inputs)
     structure.add_parameter_set(
-        "start", {f"pendulum::{k}": v for k, v in start_values(params, x_input, x_start).items()})
-    xs = nominal_inputs(x_input, step, n)
+        "start", {f"{instance}::{k}": v for k, v in start_values(params, functions, x_start).items()})
+    xs = {name: nominal_inputs(function, step, n) for name, function in functions.items()}
     t, rows = [], []
+
+    def record(time: float) -> None:
+        t.append(time)
+        rows.append([sim.get_real(f"{instance}::{name}") for name in outputs])
+
     with EcosSimulation(structure=structure, step_size=step) as sim:
         if not sim.init(parameter_set="start"):
             raise RuntimeError("Ecos: initialization failed")
+        if with_start:
+            record(0.0)
         for k in range(n):
-            if xs is not None:
-                sim.set_real("pendulum::x", float(xs[k]))
-            t.append(sim.step())
-            rows.append([sim.get_real(f"pendulum::{name}") for name in OUTPUTS])
+            for name, values in xs.items():
+                sim.set_real(f"{instance}::{name}", float(values[k]))
+            record(sim.step())
         sim.terminate()
     structure.free()
-    return Samples.from_rows(t, rows)
+    return Samples.from_rows(t, rows, outputs)
 
 
 MASTERS = {"fmpy": run_fmpy, "libcosim": run_libcosim, "ecos": run_ecos}
@@ -221,7 +280,7 @@ def replay(fmu_dir, model_description, calls: Calls, params: dict, step: float, 
     fmu.setupExperiment(tolerance=calls.tolerance, startTime=0.0,
                         stopTime=stop if calls.stop_time_defined else None)
     setters = {bool: fmu.setBoolean, int: fmu.setInteger, float: fmu.setReal}
-    for name, value in start_values(params, x_input, x_start).items():
+    for name, value in start_values(params, input_functions(x_input, None), x_start).items():
         setters[type(value)]([vr[name]], [value])
     fmu.enterInitializationMode()
     fmu.exitInitializationMode()
