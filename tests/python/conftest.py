@@ -135,6 +135,16 @@ def run(fmu_dir, model_description, massless):
 
 
 @pytest.fixture(scope="session")
+def point_mass_reference():
+    """The paper's point-mass case (reference_point_mass.Params()) over 0-0.5 s on
+    the 1 ms grid, DOP853 at rtol 1e-10 (dense output): ~1-2 min, so computed once
+    for test_fmu_point_mass and test_cross_check."""
+    import reference_point_mass as rpm
+
+    return rpm.simulate(np.linspace(0.0, 0.5, 501), method="DOP853", rtol=1e-10, atol=1e-12)
+
+
+@pytest.fixture(scope="session")
 def report():
     return _REPORT
 

@@ -96,7 +96,8 @@ def run_fmpy(fmu, params: dict, step: float, stop: float, x_input: XInput = None
     structured array (time, inputs...), is passed to fmpy as it is instead,
     e.g. a cross-check _in.csv with repeated time stamps at its jumps, which
     fmpy applies right-continuously (after the event), also in Model Exchange
-    (``fmi_type="ModelExchange"``, fmpy's CVODE at ``tolerance``)."""
+    (``fmi_type="ModelExchange"``: fmpy's CVODE at ``tolerance``, outputs at
+    the communication points only, not at events)."""
     from fmpy import simulate_fmu
 
     n = steps(step, stop)
@@ -106,8 +107,9 @@ def run_fmpy(fmu, params: dict, step: float, stop: float, x_input: XInput = None
         signal["time"] = grid_clock(step, n)[0]  # fmpy's own communication points
         for name, function in functions.items():
             signal[name] = nominal_inputs(function, step, n + 1)
+    me = {"solver": "CVode", "record_events": False} if fmi_type == "ModelExchange" else {}
     res = simulate_fmu(str(fmu), stop_time=stop, output_interval=step, relative_tolerance=tolerance,
-                       start_values=dict(params), input=signal, output=list(outputs), fmi_type=fmi_type)
+                       start_values=dict(params), input=signal, output=list(outputs), fmi_type=fmi_type, **me)
     first = 0 if with_start else 1
     return Samples.from_rows(res["time"][first:], np.column_stack([res[name][first:] for name in outputs]), outputs)
 

@@ -11,17 +11,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-import reference_point_mass as rpm
 
 T_END = 0.5  # [s]
 STEP = 1e-3  # [s]
 
 
 @pytest.fixture(scope="module")
-def reference():
-    """DOP853 at rtol 1e-10 on the 1 ms grid (dense output)."""
-    t = np.linspace(0.0, T_END, int(round(T_END / STEP)) + 1)
-    return rpm.simulate(t, method="DOP853", rtol=1e-10, atol=1e-12)
+def reference(point_mass_reference):
+    assert (point_mass_reference.t[-1], point_mass_reference.t[1]) == (T_END, STEP)
+    return point_mass_reference
 
 
 @pytest.fixture(scope="module")
