@@ -216,12 +216,25 @@ def simulate(
     stop_time: float = STOP_TIME,
     step: float = STEP,
     delay: int = 1,
+    *,
+    x_in_initialization: bool = True,
+    transfer_before_first_step: bool = True,
+    clock=None,
 ) -> Trajectory:
     """The loop over fmpy's FMU2Slave (``gains=None``: uncontrolled, x = 0).
 
     As libcosim does: no tolerance in fmi2SetupExperiment (the FMU's default,
     1e-4), start values before initialization, the first command set in
-    initialization mode from the initial outputs, then x_k = law(s_max(k-delay, 0))."""
+    initialization mode from the initial outputs, then x_k = law(s_max(k-delay, 0)).
+
+    The other masters' couplings (tests/python/test_closed_loop_ssp.py):
+    ``x_in_initialization=False``: the pendulum initializes with x = 0 (its point
+    masses start on the lines to the undisplaced anchors) and gets the first
+    command at the first step (Ecos); ``transfer_before_first_step=False``: the
+    controller sees zero inputs in its first step, so x = law(0, 0) = 0 until the
+    first transfer after it (fmpy's simulate_ssp, which also does not set x in
+    initialization).  ``clock(step, n) -> (t_k, h_k)``: the master's communication
+    points and step sizes (default: libcosim's nanoseconds, communication_points)."""
     from fmpy import extract, read_model_description
     from fmpy.fmi2 import FMU2Slave
 
@@ -242,19 +255,29 @@ def simulate(
             setter([vr[name]], [value])
         slave.setupExperiment(startTime=0.0)
         slave.enterInitializationMode()
-        t = communication_points(stop_time, step)
+        if clock is None:
+            t = communication_points(stop_time, step)
+            h = np.diff(t)
+        else:
+            t, h = clock(step, round(stop_time / step))
         s = np.empty((t.size, 2))
         x = np.zeros(t.size)
         s[0] = slave.getReal([vr["phi"], vr["omega"]])
         law = gains.command if gains is not None else (lambda phi, omega: 0.0)
-        x[0] = law(*s[0])
-        slave.setReal([vr["x"]], [x[0]])
+
+        def seen(j: int) -> np.ndarray:
+            """What the controller computes its command from: s_j (zeros before a first transfer)."""
+            return s[j] if j > 0 or transfer_before_first_step else np.zeros(2)
+
+        x[0] = law(*seen(0))
+        if x_in_initialization:
+            slave.setReal([vr["x"]], [x[0]])
         slave.exitInitializationMode()
         for k in range(t.size - 1):
             slave.setReal([vr["x"]], [x[k]])
-            slave.doStep(currentCommunicationPoint=t[k], communicationStepSize=t[k + 1] - t[k])
+            slave.doStep(currentCommunicationPoint=t[k], communicationStepSize=h[k])
             s[k + 1] = slave.getReal([vr["phi"], vr["omega"]])
-            x[k + 1] = law(*s[max(k + 1 - delay, 0)])
+            x[k + 1] = law(*seen(max(k + 1 - delay, 0)))
         slave.terminate()
         return Trajectory(t=t, phi=s[:, 0], omega=s[:, 1], x=x)
     finally:
