@@ -230,7 +230,9 @@ def simulate(
     The other masters' couplings (tests/python/test_closed_loop_ssp.py):
     ``x_in_initialization=False``: the pendulum initializes with x = 0 (its point
     masses start on the lines to the undisplaced anchors) and gets the first
-    command at the first step (Ecos); ``transfer_before_first_step=False``: the
+    command at the first step (Ecos, which transfers the connections once in
+    initialization, while the controller's output is still law(0, 0) of its
+    start inputs); ``transfer_before_first_step=False``: the
     controller sees zero inputs in its first step, so x = law(0, 0) = 0 until the
     first transfer after it (fmpy's simulate_ssp, which also does not set x in
     initialization).  ``clock(step, n) -> (t_k, h_k)``: the master's communication

@@ -2,7 +2,7 @@
 """The closed loop of examples/closed_loop.py as an SSP (System Structure and Parameterization) archive.
 
     python examples/closed_loop_ssp.py                 # writes target/fmu/closed_loop.ssp, runs it in 3 masters
-    python examples/closed_loop_ssp.py --out X.ssp --no-run
+    python examples/closed_loop_ssp.py --out X.ssp --no-run [--n-masses 0] [--consistent-inputs]
 
 The archive holds FibrePendulum.fmu and PdController.fmu (``cargo run --release
 -p fmu-build`` and ``-- --controller``) under resources/, their connections in
@@ -19,8 +19,14 @@ closed_loop.design.  It runs unchanged in
 * fmpy: ``fmpy.ssp.simulation.simulate_ssp(path, ..., parameter_set=read_ssv(path,
   "resources/closed_loop.ssv"))`` (fmpy ignores the .ssd's bindings).
 
-How the three couple the two FMUs, and what that does to the trajectory, is
-measured in tests/python/test_closed_loop_ssp.py and docs/cross-check.md.
+All three are Jacobi masters (the pendulum holds law(s_k-1) over [t_k, t_k+1]),
+but they start differently: libcosim initializes the pendulum with the first
+command law(s_0), Ecos with law(0, 0) = 0 (one transfer in initialization, from
+the controller's start inputs), fmpy with 0 and holds 0 for two steps.  With the
+point-mass fibres the initial state depends on x, so the trajectories differ by
+~1e-3 rad; ``--consistent-inputs`` starts the controller's inputs at phi_start,
+omega_start, and Ecos then agrees with libcosim.  Measured, with bit-exact
+replays of each coupling: tests/python/test_closed_loop_ssp.py, docs/cross-check.md.
 """
 
 from __future__ import annotations
@@ -58,10 +64,17 @@ CONNECTIONS = [
 ]
 
 
-def parameters(pendulum_fmu: Path, case: dict) -> dict:
-    """instance -> {variable: value}: the case's start values and the designed gains."""
+def parameters(pendulum_fmu: Path, case: dict, consistent_inputs: bool = False) -> dict:
+    """instance -> {variable: value}: the case's start values and the designed gains.
+    ``consistent_inputs``: also the controller's inputs phi, omega, as the pendulum's
+    initial outputs (phi_start, omega_start), for a master that transfers the
+    connections only once in initialization (Ecos: the pendulum then initializes
+    with the first command instead of law(0, 0) = 0)."""
     gains = cl.design(cl.Plant.from_parameters(cl.fmu_parameters(pendulum_fmu, case)))
-    return {"pendulum": dict(case), "controller": {"Kp": gains.kp, "Kd": gains.kd, "x_max": gains.x_max}}
+    controller = {"Kp": gains.kp, "Kd": gains.kd, "x_max": gains.x_max}
+    if consistent_inputs:
+        controller.update(phi=case.get("phi_start", 0.0), omega=case.get("omega_start", 0.0))
+    return {"pendulum": dict(case), "controller": controller}
 
 
 def ssv(values: dict) -> str:
@@ -107,11 +120,13 @@ def ssd(stop_time: float) -> str:
 """
 
 
-def write_ssp(out: Path, pendulum_fmu: Path, controller_fmu: Path, case: dict, stop_time: float = cl.STOP_TIME) -> Path:
+def write_ssp(out: Path, pendulum_fmu: Path, controller_fmu: Path, case: dict, stop_time: float = cl.STOP_TIME,
+              consistent_inputs: bool = False) -> Path:
     """Writes the .ssp archive (deterministic: fixed member order and dates)."""
     out.parent.mkdir(parents=True, exist_ok=True)
     members = [("SystemStructure.ssd", ssd(stop_time).encode())]
-    members += [(ssv_path(instance), ssv(values).encode()) for instance, values in parameters(pendulum_fmu, case).items()]
+    members += [(ssv_path(instance), ssv(values).encode())
+                for instance, values in parameters(pendulum_fmu, case, consistent_inputs).items()]
     members += [(f"resources/{fmu}", path.read_bytes())
                 for (fmu, _), path in zip(COMPONENTS.values(), (pendulum_fmu, controller_fmu))]
     with zipfile.ZipFile(out, "w", zipfile.ZIP_DEFLATED) as z:
@@ -208,17 +223,22 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--n-masses", type=int, default=10, help="0: massless fibres (default: 10, the paper's)")
     parser.add_argument("--phi-start-deg", type=float, default=math.degrees(cl.PHI_START))
     parser.add_argument("--out", type=Path, default=SSP)
+    parser.add_argument("--consistent-inputs", action="store_true",
+                        help="start the controller's inputs at the pendulum's initial outputs (Ecos then agrees with libcosim)")
     parser.add_argument("--no-run", action="store_true", help="only write the archive")
     args = parser.parse_args(argv)
 
     case = cl.closed_loop_case(args.n_masses, math.radians(args.phi_start_deg))
-    write_ssp(args.out, args.fmu, args.controller, case)
+    write_ssp(args.out, args.fmu, args.controller, case, consistent_inputs=args.consistent_inputs)
     print(f"wrote {args.out}")
     if args.no_run:
         return
     runs = {name: run(args.out) for name, run in MASTERS.items()}
+    base = runs["libcosim"]
     for name, r in runs.items():
-        print(f"{name:8s}: phi(2 s) = {r.phi[-1]:.6g} rad, max |x| = {np.max(np.abs(r.x)):.4g} m")
+        d = np.max(np.abs(r.phi - base.phi[base.t.size - r.t.size:]))  # fmpy starts at t_1
+        print(f"{name:8s}: phi(2 s) = {r.phi[-1]:.6g} rad, max |x| = {np.max(np.abs(r.x)):.4g} m, "
+              f"max |phi - phi_libcosim| = {d:.3g} rad")
 
 
 if __name__ == "__main__":

@@ -3,21 +3,25 @@
 The three masters run the same archive and do not give the same trajectory.
 Each one is reproduced to the last bit by the Python loop of closed_loop.py
 with that master's coupling (closed_loop.simulate's options), which says what
-each does differently; all three have the one-step delay of a Jacobi master:
+each does differently; all three have the one-step delay of a Jacobi master
+(x over [t_k, t_k+1] = law(s_k-1)):
 
-| master | x in initialization mode | controller's first inputs | clock |
+| master | pendulum's x in initialization mode | x over [t_0, t_1], [t_1, t_2] | clock |
 |---|---|---|---|
-| libcosim | the first command law(s_0) | s_0 (transferred in initialization) | nanoseconds |
-| Ecos | not set: the pendulum initializes with x = 0 | s_0 (transferred before the first step) | t + h |
-| fmpy simulate_ssp | not set | zeros (connector defaults) until after the first step: x = 0 over [t_0, t_2] | t + h |
+| libcosim | law(s_0): it passes the initial outputs through the controller | law(s_0), law(s_0) | nanoseconds |
+| Ecos | law(0, 0) = 0: one transfer, from the controller's start inputs (0) | law(s_0), law(s_0) | t + h |
+| fmpy simulate_ssp | not set (its start value 0) | 0, law(0, 0) = 0: connectors start at 0 | t + h |
 
 With the point-mass fibres the initial state depends on x (the masses start
 on the straight lines to the anchors displaced by x), so Ecos' pendulum starts
 with the fibres to the undisplaced anchors and the first command then moves
-the anchors by 29 mm at once: that is the libcosim/Ecos difference (phi(2 s)
-2.07e-5 vs 6.2e-6 rad, max |dphi| 8e-4 rad).  With massless fibres the initial
-state does not depend on x and libcosim and Ecos agree to the clocks' last bits.
-The difference is the masters' (what they transfer when), not the FMU's.
+both anchors by 29 mm at once: that is the libcosim/Ecos difference (phi(2 s)
+2.07e-5 vs 6.2e-6 rad, max |dphi| 8.1e-4 rad).  Evidence beyond the replays:
+with massless fibres the initial state does not depend on x and the two agree
+to the clocks' last bits; and with the controller's inputs started at the
+pendulum's initial outputs (``--consistent-inputs``) Ecos' one transfer carries
+the first command and Ecos agrees with libcosim, point masses included.  The
+difference is the masters' (what they transfer when), not the FMU's.
 """
 
 from __future__ import annotations
@@ -45,46 +49,51 @@ COUPLINGS = {  # closed_loop.simulate's options that reproduce each master
 
 @pytest.fixture(scope="module")
 def ssp_of(fmu_path, tmp_path_factory):
-    """ssp_of(n_masses) -> the archive for the 5 deg case, written by the documented command."""
+    """ssp_of(n_masses, consistent=False) -> the archive for the 5 deg case, written by
+    the documented command (``--consistent-inputs`` if consistent)."""
     cache = {}
 
-    def get(n_masses: int):
-        if n_masses not in cache:
+    def get(n_masses: int, consistent: bool = False):
+        if (n_masses, consistent) not in cache:
             out = tmp_path_factory.mktemp("ssp") / "closed_loop.ssp"
             done = subprocess.run(
                 [sys.executable, str(REPO_ROOT / "examples" / "closed_loop_ssp.py"), "--no-run", "--out", str(out),
-                 "--fmu", str(fmu_path), "--controller", str(CONTROLLER_FMU), "--n-masses", str(n_masses)],
+                 "--fmu", str(fmu_path), "--controller", str(CONTROLLER_FMU), "--n-masses", str(n_masses)]
+                + (["--consistent-inputs"] if consistent else []),
                 capture_output=True, text=True, timeout=300)
             assert done.returncode == 0, done.stderr
-            cache[n_masses] = out
-        return cache[n_masses]
+            cache[(n_masses, consistent)] = out
+        return cache[(n_masses, consistent)]
 
     return get
 
 
 @pytest.fixture(scope="module")
 def runs(ssp_of):
-    """runs(n_masses, master) -> Trajectory of the master on the archive, cached."""
+    """runs(n_masses, master, consistent=False) -> Trajectory of the master on the archive, cached."""
     cache = {}
 
-    def get(n_masses: int, master: str) -> cl.Trajectory:
-        if (n_masses, master) not in cache:
-            cache[(n_masses, master)] = cs.MASTERS[master](ssp_of(n_masses))
-        return cache[(n_masses, master)]
+    def get(n_masses: int, master: str, consistent: bool = False) -> cl.Trajectory:
+        key = (n_masses, master, consistent)
+        if key not in cache:
+            cache[key] = cs.MASTERS[master](ssp_of(n_masses, consistent))
+        return cache[key]
 
     return get
 
 
 @pytest.fixture(scope="module")
 def replays(fmu_path):
+    """replays(n_masses, master, **changes) -> the Python loop with the master's coupling."""
     cache = {}
 
-    def get(n_masses: int, master: str) -> cl.Trajectory:
-        if (n_masses, master) not in cache:
+    def get(n_masses: int, master: str, **changes) -> cl.Trajectory:
+        key = (n_masses, master, tuple(sorted(changes.items())))
+        if key not in cache:
             case = cl.closed_loop_case(n_masses, PHI_5)
             gains = cl.design(cl.Plant.from_parameters(cl.fmu_parameters(fmu_path, case)))
-            cache[(n_masses, master)] = cl.simulate(fmu_path, gains, case, **COUPLINGS[master])
-        return cache[(n_masses, master)]
+            cache[key] = cl.simulate(fmu_path, gains, case, **{**COUPLINGS[master], **changes})
+        return cache[key]
 
     return get
 
@@ -155,3 +164,19 @@ def test_the_masters_differ_by_their_couplings(runs, report, n_masses):
         assert np.max(np.abs(r.phi[r.t >= SETTLE_AFTER])) < bound
         assert np.max(np.abs(r.x)) <= cl.X_MAX
 
+
+
+def test_consistent_controller_inputs_make_ecos_agree_with_libcosim(runs, replays, report):
+    """The intervention that confirms the cause: with the controller's inputs
+    started at phi_start, omega_start (``--consistent-inputs``), Ecos' one
+    transfer in initialization carries the first command law(s_0), so Ecos is
+    libcosim's coupling on its own clock (bit for bit) and agrees with libcosim
+    to the clocks' last bits with the point-mass fibres too; libcosim does not
+    change (it already passed s_0 through the controller)."""
+    ecos, lc = runs(10, "ecos", True), runs(10, "libcosim", True)
+    want = replays(10, "ecos", x_in_initialization=True)
+    np.testing.assert_array_equal(ecos.phi, want.phi)
+    np.testing.assert_array_equal(lc.phi, runs(10, "libcosim").phi)
+    d = float(np.max(np.abs(ecos.phi - lc.phi)))
+    report["closed-loop SSP point masses, consistent inputs: max |dphi| libcosim-Ecos [rad]"] = d
+    assert d < 1e-12
