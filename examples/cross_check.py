@@ -113,7 +113,8 @@ DRIVEN = dict(
     why="x driven (1 Hz, 10 mm) over the default 5 Hz, 20 mm excitation",
 )
 CS_TOLERANCE = "RelTol 1e-4: the FMU's default, which libcosim and Ecos use (they pass no tolerance)"
-ME_TOLERANCE = "RelTol 1e-6 for the importer's solver (fmpy's CVODE: within 1e-4 rad of the reference)"
+ME_TOLERANCE = ("RelTol 1e-6 for the importer's own solver (fmpy's CVODE then stays within 1e-3 rad of the "
+                "reference; measured in docs/cross-check.md)")
 
 
 def experiment(case: dict, rel_tol: float, tolerance_note: str) -> Experiment:
@@ -241,6 +242,7 @@ class Importer:
     name: str
     distribution: str  # the PyPI package whose version names the result directory
     types: tuple  # cross-check types it imports
+    versions: tuple  # FMI versions it was checked with here (libcosimpy 0.0.6 segfaults on FMI 3.0)
     run: Callable  # (fmu, model, fmi_type, opt, in_table, outputs) -> Samples
     how: str
 
@@ -280,13 +282,13 @@ def run_ecos(fmu, model, fmi_type, opt, table, outputs):
 
 
 IMPORTERS = [
-    Importer("FMPy", "fmpy", ("cs", "me"), run_fmpy,
+    Importer("FMPy", "fmpy", ("cs", "me"), ("2.0",), run_fmpy,
              "simulate_fmu(output_interval=StepSize, relative_tolerance=RelTol, input=<_in.csv as read>); "
              "Model Exchange with its CVODE"),
-    Importer("libcosim", "libcosimpy", ("cs",), run_libcosim,
+    Importer("libcosim", "libcosimpy", ("cs",), ("2.0",), run_libcosim,
              "fixed-step execution at StepSize (libcosimpy), inputs of _in.csv at t_k through an override "
              "manipulator (their t_0 values as initial values), no tolerance passed (the FMU uses 1e-4)"),
-    Importer("Ecos", "ecospy", ("cs",), run_ecos,
+    Importer("Ecos", "ecospy", ("cs",), ("2.0",), run_ecos,
              "EcosSimulation(step_size=StepSize), inputs of _in.csv set at t_k (their t_0 values in the "
              "initialization parameter set), no tolerance passed (the FMU uses 1e-4)"),
 ]
@@ -315,12 +317,15 @@ def write_results(root: Path, importers=IMPORTERS, exports=EXPORTS) -> dict:
     from fmpy.cross_check.validate_vendor_repo import read_csv
     from fmpy.util import read_ref_opt_file
 
+    import fmpy
+
+    here = {fmpy.platform, fmpy.platform_tuple}  # the binaries this machine runs (FMI 2.0, 3.0 names)
     verdicts = {}
     for importer in importers:
         for _, model, fmi_type, _, path in model_dirs(root, exports):
-            if fmi_type not in importer.types:
-                continue
             version, _, platform = path.parts[-6], path.parts[-5], path.parts[-4]
+            if fmi_type not in importer.types or version not in importer.versions or platform not in here:
+                continue
             result_dir = (root / "results" / version / fmi_type / platform / importer.name / importer.version
                           / TOOL / TOOL_VERSION / model)
             result_dir.mkdir(parents=True, exist_ok=True)

@@ -154,7 +154,10 @@ def test_controller_reference_is_its_law(entries):
     assert np.mean(np.abs(x) == law.x_max) > 0.1  # the saturation is exercised
 
 
-def test_every_importer_passed(repo):
+def test_every_importer_passed(repo, entries, report):
+    """All 11 results passed fmpy's rule; beyond the rule, each Co-Simulation
+    importer (the FMU's own solver at 1e-4) is within accuracy_bound(1e-4) =
+    5e-3 rad of the reference in phi.  The ME results (fmpy's CVODE) are reported."""
     results = sorted((repo / "results").glob("2.0/*/*/*/*/*/*/*"))
     verdicts = {tuple(r.parts[-8:]): sorted(p.name for p in r.iterdir()) for r in results}
     assert len(verdicts) == 11, verdicts
@@ -162,6 +165,15 @@ def test_every_importer_passed(repo):
     assert importers == {("cs", "FMPy"), ("me", "FMPy"), ("cs", "libcosim"), ("cs", "Ecos")}
     for key, files in verdicts.items():
         assert files == sorted(["passed", "ReadMe.txt", f"{key[-1]}_out.csv"]), (key, files)
+    for result in results:
+        fmi_type, importer, model = result.parts[-7], result.parts[-5], result.parts[-1]
+        out, ref = read(result / f"{model}_out.csv"), ref_of(entries, (fmi_type, model))
+        name = ref.dtype.names[1]  # phi (x for the controller)
+        np.testing.assert_allclose(out["time"], ref["time"], rtol=0, atol=1e-12)  # the masters' clocks
+        d = float(np.max(np.abs(out[name] - ref[name])))
+        report[f"cross-check {fmi_type} {importer} {model}: max |d{name}| from _ref.csv"] = d
+        if fmi_type == "cs":
+            assert d < accuracy_bound(1e-4), (importer, model, d)
 
 
 def test_the_rule_fails_another_excitation_frequency(entries, tmp_path):
