@@ -13,7 +13,9 @@ use crate::outputs::Outputs;
 use crate::physics::excitation::{Excitation, LinearInput};
 use crate::physics::model::Model;
 use crate::physics::parameters::Parameters;
-use crate::solver::{Banded, Dopri5, OdeSystem, Outcome, Rodas4, SolverError, Stats, Tolerance};
+use crate::solver::{
+    Banded, Dopri5, OdeSystem, Outcome, Rkc, Rodas4, Ros2w, SolverError, Stats, Tolerance,
+};
 use crate::values::Values;
 
 /// Budget of attempted solver steps for one call of [`Simulation::advance`]:
@@ -51,6 +53,11 @@ impl OdeSystem for Rhs<'_> {
         true
     }
 
+    fn stiff_jacobian(&self, t: f64, y: &[f64], jac: &mut Banded) -> bool {
+        self.model.axial_jacobian(self.excitation, t, y, self.taut, jac);
+        true
+    }
+
     fn time_derivative(&self, t: f64, y: &[f64], ft: &mut [f64]) -> bool {
         self.model.time_derivative(self.excitation, t, y, self.taut, ft);
         true
@@ -78,15 +85,34 @@ pub enum Method {
     Explicit,
     /// Rodas4 with the banded Jacobian: L-stable, steps bounded by accuracy.
     Stiff,
+    /// RKC: stabilized explicit Runge–Kutta–Chebyshev of order 2, its
+    /// stages following the spectral radius.
+    Chebyshev,
+    /// ROS2 as a W-method: linearly implicit in the axial spring-dampers
+    /// only, explicit in the rest.
+    AxialImplicit,
 }
 
 impl Method {
-    /// From the value of the `solver` parameter (0, 1, 2).
+    /// From the value of the `solver` parameter (0..=4).
     pub fn from_parameter(value: i64) -> Self {
         match value {
             1 => Method::Explicit,
             2 => Method::Stiff,
+            3 => Method::Chebyshev,
+            4 => Method::AxialImplicit,
             _ => Method::Automatic,
+        }
+    }
+
+    /// The value of the `solver` parameter that selects this method.
+    pub fn parameter(self) -> u8 {
+        match self {
+            Method::Automatic => 0,
+            Method::Explicit => 1,
+            Method::Stiff => 2,
+            Method::Chebyshev => 3,
+            Method::AxialImplicit => 4,
         }
     }
 
@@ -123,6 +149,8 @@ impl Method {
             Method::Automatic => "automatic",
             Method::Explicit => "Dormand-Prince 5(4)",
             Method::Stiff => "Rodas4 (banded Jacobian)",
+            Method::Chebyshev => "RKC (Runge-Kutta-Chebyshev, order 2)",
+            Method::AxialImplicit => "ROS2 W-method (axial spring-dampers implicit)",
         }
     }
 }
@@ -134,6 +162,8 @@ impl Method {
 enum Integrator {
     Explicit(Dopri5),
     Stiff(Rodas4),
+    Chebyshev(Rkc),
+    AxialImplicit(Ros2w),
 }
 
 impl Integrator {
@@ -148,6 +178,8 @@ impl Integrator {
         match self {
             Integrator::Explicit(s) => s.integrate(sys, t, y, t_end, max_steps),
             Integrator::Stiff(s) => s.integrate(sys, t, y, t_end, max_steps),
+            Integrator::Chebyshev(s) => s.integrate(sys, t, y, t_end, max_steps),
+            Integrator::AxialImplicit(s) => s.integrate(sys, t, y, t_end, max_steps),
         }
     }
 
@@ -155,6 +187,8 @@ impl Integrator {
         match self {
             Integrator::Explicit(s) => s.stats(),
             Integrator::Stiff(s) => s.stats(),
+            Integrator::Chebyshev(s) => s.stats(),
+            Integrator::AxialImplicit(s) => s.stats(),
         }
     }
 
@@ -162,6 +196,8 @@ impl Integrator {
         match self {
             Integrator::Explicit(s) => s.restart(),
             Integrator::Stiff(s) => s.restart(),
+            Integrator::Chebyshev(s) => s.restart(),
+            Integrator::AxialImplicit(s) => s.restart(),
         }
     }
 
@@ -169,6 +205,8 @@ impl Integrator {
         match self {
             Integrator::Explicit(s) => s.memory(),
             Integrator::Stiff(s) => s.memory(),
+            Integrator::Chebyshev(s) => s.memory(),
+            Integrator::AxialImplicit(s) => s.memory(),
         }
     }
 
@@ -176,6 +214,8 @@ impl Integrator {
         match self {
             Integrator::Explicit(s) => s.set_memory(memory, stats),
             Integrator::Stiff(s) => s.set_memory(memory, stats),
+            Integrator::Chebyshev(s) => s.set_memory(memory, stats),
+            Integrator::AxialImplicit(s) => s.set_memory(memory, stats),
         }
     }
 }
@@ -219,6 +259,12 @@ impl Simulation {
         let solver = match method {
             Method::Stiff => {
                 Integrator::Stiff(Rodas4::new(y.len(), tol, model.jacobian_bandwidth()))
+            }
+            Method::Chebyshev => {
+                Integrator::Chebyshev(Rkc::new(y.len(), tol, Some(model.jacobian_bandwidth())))
+            }
+            Method::AxialImplicit => {
+                Integrator::AxialImplicit(Ros2w::new(y.len(), tol, model.jacobian_bandwidth()))
             }
             _ => Integrator::Explicit(Dopri5::new(y.len(), tol)),
         };
@@ -411,7 +457,7 @@ impl Simulation {
         for v in [e.x0, e.f, e.x.value, e.x.rate, e.x.t_ref, e.psi.value, e.psi.rate, e.psi.t_ref] {
             w.f64(v);
         }
-        w.u8(if self.method == Method::Stiff { 2 } else { 1 });
+        w.u8(self.method.parameter());
         w.u8(self.branches_held as u8);
         self.taut.iter().for_each(|&b| w.u8(b as u8));
         w.f64s(&self.solver.memory());
@@ -436,15 +482,19 @@ impl Simulation {
             psi: input(v[5], v[6], v[7]),
         };
         let method = match r.u8()? {
-            1 => Method::Explicit,
-            2 => Method::Stiff,
+            m @ 1..=4 => Method::from_parameter(m.into()),
             m => return Err(format!("unknown integration method {m}")),
         };
         let branches_held = r.u8()? != 0;
         let taut = (0..Model::new(params).switch_count())
             .map(|_| r.u8().map(|b| b != 0))
             .collect::<Result<Vec<_>, _>>()?;
-        let memory = r.f64s(if method == Method::Stiff { 3 } else { 2 }, "solver memory")?;
+        let memory_len = match method {
+            Method::Stiff => 3,
+            Method::AxialImplicit => 1,
+            _ => 2,
+        };
+        let memory = r.f64s(memory_len, "solver memory")?;
         let stats = Stats { accepted: r.u64()?, rejected: r.u64()?, rhs_evals: r.u64()? };
         if !(t.is_finite() && y.iter().chain(&v).chain(&memory).all(|x| x.is_finite())) {
             return Err("non-finite time, state, excitation or step size".into());

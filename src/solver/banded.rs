@@ -11,6 +11,8 @@
 //! swap rows, scale the multipliers, update the trailing `kl × (kl + ku)`
 //! block. No allocation after construction.
 
+use super::OdeSystem;
+
 /// A square `n × n` matrix with `kl` sub- and `ku` superdiagonals, which can
 /// be factorised in place.
 #[derive(Clone, Debug, PartialEq)]
@@ -382,6 +384,29 @@ impl SecondOrder {
             q: vec![0.0; m + w],
             r: vec![0.0; m],
         }
+    }
+
+    /// The reduction for `sys` when every state is a position or the
+    /// velocity of exactly one ([`OdeSystem::velocity_of`]), Jacobians
+    /// stored like `jac`; `None` otherwise.
+    pub fn for_system<S: OdeSystem>(sys: &S, jac: &Banded) -> Option<Self> {
+        let n = jac.n;
+        // The reduced band is found in O(n²), once.
+        if n > 8192 {
+            return None;
+        }
+        let (mut pos, mut vel, mut is_vel) = (Vec::new(), Vec::new(), vec![false; n]);
+        for i in 0..n {
+            if let Some(v) = sys.velocity_of(i) {
+                if v >= n || v == i || is_vel[v] {
+                    return None;
+                }
+                is_vel[v] = true;
+                pos.push(i);
+                vel.push(v);
+            }
+        }
+        (2 * pos.len() == n && pos.iter().all(|&p| !is_vel[p])).then(|| Self::new(pos, vel, jac))
     }
 
     /// `(kl, ku)` of the reduced matrix.

@@ -17,13 +17,18 @@
 pub mod banded;
 pub mod dopri5;
 pub mod events;
+pub mod rkc;
 pub mod rodas4;
+pub mod ros2w;
+pub(crate) mod stepping;
 #[cfg(test)]
 pub(crate) mod test_systems;
 
 pub use banded::{Banded, SecondOrder};
 pub use dopri5::Dopri5;
+pub use rkc::Rkc;
 pub use rodas4::Rodas4;
+pub use ros2w::Ros2w;
 
 /// A first-order system `dy/dt = f(t, y)`.
 pub trait OdeSystem {
@@ -41,6 +46,13 @@ pub trait OdeSystem {
     /// system does not provide it (the solver then differentiates numerically).
     fn jacobian(&self, _t: f64, _y: &[f64], _jac: &mut Banded) -> bool {
         false
+    }
+
+    /// Writes the Jacobian of the stiff part of `f` (zero on entry, the band
+    /// of [`Self::bandwidth`]), for a W-method that treats only that part
+    /// implicitly ([`Ros2w`]). Default: the whole [`Self::jacobian`].
+    fn stiff_jacobian(&self, t: f64, y: &[f64], jac: &mut Banded) -> bool {
+        self.jacobian(t, y, jac)
     }
 
     /// Writes `∂f/∂t` at `(t, y)` into `ft`. Returns `false` when the system

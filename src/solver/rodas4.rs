@@ -227,7 +227,8 @@ impl Rodas4 {
             );
         }
         if !self.structure_read {
-            self.read_structure(sys, y.len());
+            self.structure_read = true;
+            self.second = SecondOrder::for_system(sys, &self.jac);
         }
         // The right-hand side may have changed since the last call (inputs,
         // parameters, branches): evaluate everything at the start point afresh.
@@ -318,31 +319,6 @@ impl Rodas4 {
             if self.h <= 16.0 * f64::EPSILON * t.abs().max(1.0) {
                 return Err(SolverError::StepTooSmall { t: *t, h: self.h });
             }
-        }
-    }
-
-    /// Uses the second-order reduction when every state is a position or
-    /// the velocity of exactly one ([`OdeSystem::velocity_of`]).
-    fn read_structure<S: OdeSystem>(&mut self, sys: &S, n: usize) {
-        self.structure_read = true;
-        self.second = None;
-        // The reduced band is found in O(n²), once.
-        if n > 8192 {
-            return;
-        }
-        let (mut pos, mut vel, mut is_vel) = (Vec::new(), Vec::new(), vec![false; n]);
-        for i in 0..n {
-            if let Some(v) = sys.velocity_of(i) {
-                if v >= n || v == i || is_vel[v] {
-                    return;
-                }
-                is_vel[v] = true;
-                pos.push(i);
-                vel.push(v);
-            }
-        }
-        if 2 * pos.len() == n && pos.iter().all(|&p| !is_vel[p]) {
-            self.second = Some(SecondOrder::new(pos, vel, &self.jac));
         }
     }
 
