@@ -2,8 +2,9 @@
 """Work-precision study of the point-mass model: error of phi against CPU time.
 
 For each case (n_masses, fibre mass m_v) and each method at rtol = atol =
-tol, the error is max |phi - phi_ref| over the 1 ms samples with t <= 1 s
-and with t <= t_end (10 s in the full grid), against a converged reference:
+tol, two errors over each window (t <= 1 s, and t <= t_end: 10 s in the full
+grid) of the 1 ms samples: the trajectory error max |phi - phi_ref| and the
+error of the peak, |max |phi| - max |phi_ref||, against a reference:
 the FMU with DOPRI5 (solver = 1) at 1e-10, checked against the FMU with
 Rodas4 (solver = 2) at 1e-10 (their difference is printed and stored: the
 reference is only as good as that agreement). CPU time is the process time
@@ -215,11 +216,25 @@ def run_radau(case: Case, tol: float, f) -> np.ndarray:
 # ---------------------------------------------------------------- study
 
 
-def errors(phi: np.ndarray, reference: np.ndarray) -> tuple[float, float]:
-    """max |phi - ref| over t <= EARLY and over the whole run."""
+def errors(phi: np.ndarray, reference: np.ndarray) -> dict[str, float]:
+    """Trajectory error max |phi - ref| and peak error |max |phi| - max
+    |ref|| over t <= EARLY and over the whole run."""
     k = round(EARLY / STEP) + 1
     d = np.abs(phi - reference)
-    return float(d[:k].max()), float(d.max())
+    peak = lambda a, b: float(abs(np.abs(a).max() - np.abs(b).max()))  # noqa: E731
+    return {
+        "error_1s": float(d[:k].max()),
+        "error_all": float(d.max()),
+        "peak_error_1s": peak(phi[:k], reference[:k]),
+        "peak_error_all": peak(phi, reference),
+    }
+
+
+def describe(e: dict[str, float]) -> str:
+    return (
+        f"error {e['error_1s']:.2e} (t <= 1 s), {e['error_all']:.2e}; "
+        f"peak error {e['peak_error_1s']:.2e}, {e['peak_error_all']:.2e}"
+    )
 
 
 def study_case(case: Case, fmu: Fmu, methods: list[str], tolerances: list[float], max_run: float) -> dict:
@@ -227,7 +242,7 @@ def study_case(case: Case, fmu: Fmu, methods: list[str], tolerances: list[float]
     reference = fmu.phi(case, REFERENCE_TOL, FMU_SOLVERS["dopri5"])
     check = fmu.phi(case, REFERENCE_TOL, FMU_SOLVERS["rodas4"])
     agreement = errors(check, reference)
-    print(f"reference DOPRI5 vs Rodas4 at {REFERENCE_TOL:g}: {agreement[0]:.1e} (t <= 1 s), {agreement[1]:.1e}")
+    print(f"reference DOPRI5 vs Rodas4 at {REFERENCE_TOL:g}: {describe(agreement)}")
     f = numba_rhs(case) if {"lsoda", "radau"} & set(methods) else None
     if "cvode" in methods:
         short = Case(case.n_masses, case.m_v, 10 * STEP)
@@ -248,9 +263,9 @@ def study_case(case: Case, fmu: Fmu, methods: list[str], tolerances: list[float]
                 print(f"  {method:7s} tol {tol:.0e}: failed: {e}", flush=True)
                 rows.append({"method": method, "tol": tol, "failed": str(e)})
                 break
-            early, whole = errors(phi, reference)
-            rows.append({"method": method, "tol": tol, "cpu": cpu, "error_1s": early, "error_all": whole})
-            print(f"  {method:7s} tol {tol:.0e}: {cpu:8.3f} s CPU, error {early:.2e} (t <= 1 s), {whole:.2e}", flush=True)
+            e = errors(phi, reference)
+            rows.append({"method": method, "tol": tol, "cpu": cpu, **e})
+            print(f"  {method:7s} tol {tol:.0e}: {cpu:8.3f} s CPU, {describe(e)}", flush=True)
             if cpu > max_run:
                 break
     return {
@@ -268,9 +283,9 @@ def plot(results: list[dict], path: pathlib.Path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    windows = [("error_1s", "t <= 1 s")]
+    windows = [("error_1s", "max |phi - phi_ref|, t <= 1 s")]
     if any(r["t_end"] > EARLY for r in results):
-        windows.append(("error_all", "whole run"))
+        windows += [("error_all", "max |phi - phi_ref|, whole run"), ("peak_error_all", "peak error, whole run")]
     fig, axes = plt.subplots(
         len(results), len(windows), figsize=(6 * len(windows), 4 * len(results)), squeeze=False
     )
@@ -291,15 +306,38 @@ def plot(results: list[dict], path: pathlib.Path) -> None:
                     ax.annotate(f"{r['tol']:.0e}", (max(r[key], 1e-13), r["cpu"]), fontsize=6)
             ax.set_title(
                 f"n_masses = {result['n_masses']}, m_v = {result['m_v']:g} kg, "
-                f"{result['t_end']:g} s; error over {window}",
+                f"{result['t_end']:g} s",
                 fontsize=9,
             )
-            ax.set_xlabel("max |phi - phi_ref| [rad]")
+            ax.set_xlabel(f"{window} [rad]")
             ax.set_ylabel("CPU time [s]")
             ax.grid(True, which="both", alpha=0.3)
             ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
+
+
+def markdown(results: list[dict]) -> str:
+    """One table per case: CPU time and errors of every run."""
+    out = []
+    for result in results:
+        agree = result["reference_agreement"]
+        out.append(
+            f"{result['n_masses']} masses, m_v = {result['m_v']:g} kg, {result['t_end']:g} s "
+            f"(reference DOPRI5 vs Rodas4 at {REFERENCE_TOL:g}: {agree['error_1s']:.1e} rad over t <= 1 s, "
+            f"peak {agree['peak_error_all']:.1e} rad)\n"
+        )
+        out.append("| method | tol | CPU [s] | max abs(phi - ref), t <= 1 s | peak error, whole run |")
+        out.append("|---|---|---|---|---|")
+        for r in result["runs"]:
+            if "cpu" in r:
+                out.append(
+                    f"| {r['method']} | {r['tol']:.0e} | {r['cpu']:.3g} | {r['error_1s']:.2e} | {r['peak_error_all']:.2e} |"
+                )
+            else:
+                out.append(f"| {r['method']} | {r['tol']:.0e} | failed: {r['failed'][:60]} | | |")
+        out.append("")
+    return "\n".join(out)
 
 
 def parse_case(text: str) -> tuple[int, float]:
@@ -324,8 +362,12 @@ def main(argv: list[str] | None = None) -> int:
         "--max-run", type=float, default=30.0, help="CPU seconds after which a method's tighter tolerances are skipped"
     )
     parser.add_argument("--json", type=pathlib.Path, default=ROOT / "target" / "work_precision.json")
+    parser.add_argument("--table", type=pathlib.Path, help="print the tables of this JSON result and exit")
     parser.add_argument("--figure", type=pathlib.Path, default=ROOT / "target" / "work_precision.png")
     args = parser.parse_args(argv)
+    if args.table:
+        print(markdown(json.loads(args.table.read_text())))
+        return 0
     t_end = args.t_end or (10.0 if args.full else 1.0)
     pairs = args.cases or [(10, STEEL), (10, HEAVIEST), (40, STEEL), (40, HEAVIEST)]
     if args.full:
@@ -337,7 +379,9 @@ def main(argv: list[str] | None = None) -> int:
         args.json.parent.mkdir(parents=True, exist_ok=True)
         args.json.write_text(json.dumps(results, indent=1))
         plot(results, args.figure)
-    print(f"\nwrote {args.json} and {args.figure}")
+    print()
+    print(markdown(results))
+    print(f"wrote {args.json} and {args.figure}")
     return 0
 
 

@@ -490,7 +490,7 @@ impl Simulation {
             .map(|_| r.u8().map(|b| b != 0))
             .collect::<Result<Vec<_>, _>>()?;
         let memory_len = match method {
-            Method::Stiff => 3,
+            Method::Stiff | Method::Chebyshev => 3,
             Method::AxialImplicit => 1,
             _ => 2,
         };

@@ -86,6 +86,29 @@ fn serialized_state_continues_identically_in_a_fresh_instance() {
 }
 
 #[test]
+fn every_solver_keeps_its_memory_in_the_serialized_state() {
+    // solver = 1..4 (DOPRI5, Rodas4, RKC, ROS2 W-method): each has its own
+    // step-size memory in the bytes; restored, the run continues bit for bit.
+    for solver in [1.0, 2.0, 3.0, 4.0] {
+        let a = Slave::new();
+        assert_eq!(a.set_any("solver", solver), OK);
+        a.init(1e-4);
+        a.run(1e-3, 30);
+        let state = get_state(&a);
+        let bytes = serialize(&a, state);
+        let expected = run_from(&a, 0.03, 20);
+        let b = Slave::new();
+        assert_eq!(b.set_any("solver", solver), OK);
+        let restored = deserialize(&b, &bytes).expect("own bytes load");
+        // SAFETY: live instance and state.
+        assert_eq!(unsafe { fmi2SetFMUstate(b.c, restored) }, OK);
+        assert_eq!(run_from(&b, 0.03, 20), expected, "solver = {solver}");
+        free(&a, state);
+        free(&b, restored);
+    }
+}
+
+#[test]
 fn corrupted_or_truncated_bytes_are_refused_with_a_message() {
     let s = Slave::new();
     s.init(1e-4);

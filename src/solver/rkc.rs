@@ -108,15 +108,21 @@ impl Rkc {
         }
     }
 
-    /// The step-size memory (`h`, spectral radius): what an FMU state keeps.
+    /// The memory that, with the state, determines the next steps (`h`,
+    /// the spectral radius and its age): what an FMU state keeps.
     pub fn memory(&self) -> Vec<f64> {
-        vec![self.ctl.h, self.rho]
+        vec![self.ctl.h, self.rho, f64::from(self.age)]
     }
 
-    /// Restores [`Self::memory`] and the counters (the estimate is redone).
+    /// Restores [`Self::memory`] and the counters.
     pub fn set_memory(&mut self, memory: &[f64], stats: Stats) {
         (self.ctl.h, self.rho) = (memory[0], memory[1]);
-        self.age = u32::MAX;
+        // An out-of-range age (corrupt bytes) only forces a new estimate.
+        self.age = if (0.0..=f64::from(u32::MAX)).contains(&memory[2]) {
+            memory[2] as u32
+        } else {
+            u32::MAX
+        };
         self.ctl.stats = stats;
     }
 
