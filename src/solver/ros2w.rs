@@ -227,7 +227,8 @@ impl Method for Ros2w {
             w[i] = 0.5 * h * (k1[i] + k2[i]);
         }
         let err = error_norm(self.tol, w, y, y1);
-        if !(err <= 1.0) {
+        // `error_norm` is never NaN: a non-finite estimate is infinite.
+        if err > 1.0 {
             stats.rhs_evals += 1;
             return err;
         }
