@@ -1,8 +1,10 @@
 //! The subset of the FMI 2.0 C API (fmi2TypesPlatform.h, fmi2FunctionTypes.h) that the runner calls.
 
-use crate::dylib::Library;
-use crate::error::Result;
-use std::ffi::{c_char, c_int, c_uint, c_void};
+use crate::error::{Context, Result};
+use libloading::os::unix;
+use libloading::Library;
+use std::ffi::{c_char, c_int, c_uint, c_void, CStr};
+use std::path::Path;
 
 pub type Component = *mut c_void;
 pub type ComponentEnvironment = *mut c_void;
@@ -51,6 +53,26 @@ pub struct CallbackFunctions {
     pub component_environment: ComponentEnvironment,
 }
 
+/// Loads the FMU binary at `path` with every symbol bound now (an unresolved one fails here, not
+/// in the middle of a simulation) and kept local to it.
+pub fn open(path: &Path) -> Result<Library> {
+    // SAFETY: loading runs the library's initialisers; an FMU binary's need no more than the
+    // process state any master provides.
+    let library = unsafe { unix::Library::open(Some(path), unix::RTLD_NOW | unix::RTLD_LOCAL) };
+    library.map(Library::from).context(format!("loading {}", path.display()))
+}
+
+/// The address of `name` in `library`, as the function pointer type `F`.
+///
+/// # Safety
+/// `F` must be the `extern "C"` function pointer type of the symbol's real signature, and the
+/// result must not be called after `library` is dropped.
+unsafe fn symbol<F: Copy>(library: &Library, name: &CStr) -> Result<F> {
+    // SAFETY: per the caller.
+    let symbol = unsafe { library.get::<F>(name.to_bytes_with_nul()) };
+    symbol.map(|symbol| *symbol).context(format!("looking up {}", name.to_string_lossy()))
+}
+
 /// The FMU's functions, resolved from its shared library; valid while that library stays loaded.
 pub struct Api {
     pub get_types_platform: unsafe extern "C" fn() -> *const c_char,
@@ -87,17 +109,17 @@ impl Api {
         // field types spell out.
         unsafe {
             Ok(Self {
-                get_types_platform: library.symbol(c"fmi2GetTypesPlatform")?,
-                get_version: library.symbol(c"fmi2GetVersion")?,
-                instantiate: library.symbol(c"fmi2Instantiate")?,
-                set_debug_logging: library.symbol(c"fmi2SetDebugLogging")?,
-                setup_experiment: library.symbol(c"fmi2SetupExperiment")?,
-                enter_initialization_mode: library.symbol(c"fmi2EnterInitializationMode")?,
-                exit_initialization_mode: library.symbol(c"fmi2ExitInitializationMode")?,
-                do_step: library.symbol(c"fmi2DoStep")?,
-                get_real: library.symbol(c"fmi2GetReal")?,
-                terminate: library.symbol(c"fmi2Terminate")?,
-                free_instance: library.symbol(c"fmi2FreeInstance")?,
+                get_types_platform: symbol(library, c"fmi2GetTypesPlatform")?,
+                get_version: symbol(library, c"fmi2GetVersion")?,
+                instantiate: symbol(library, c"fmi2Instantiate")?,
+                set_debug_logging: symbol(library, c"fmi2SetDebugLogging")?,
+                setup_experiment: symbol(library, c"fmi2SetupExperiment")?,
+                enter_initialization_mode: symbol(library, c"fmi2EnterInitializationMode")?,
+                exit_initialization_mode: symbol(library, c"fmi2ExitInitializationMode")?,
+                do_step: symbol(library, c"fmi2DoStep")?,
+                get_real: symbol(library, c"fmi2GetReal")?,
+                terminate: symbol(library, c"fmi2Terminate")?,
+                free_instance: symbol(library, c"fmi2FreeInstance")?,
             })
         }
     }

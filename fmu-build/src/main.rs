@@ -9,9 +9,7 @@
 compile_error!("fmu-build packages and runs linux64 (x86_64 Linux) binaries only");
 
 mod cargo_build;
-mod deflate;
 mod documentation;
-mod dylib;
 mod error;
 mod fmi2;
 mod icon;
@@ -19,7 +17,6 @@ mod model;
 mod package;
 mod png;
 mod runner;
-mod tempdir;
 
 use cargo_build::Binary;
 use error::{Context, Error, Result};

@@ -99,8 +99,8 @@ fn write_archive(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::tempdir::TempDir;
     use std::io::Read;
+    use tempfile::TempDir;
 
     const XML: &[u8] = b"<fmiModelDescription/>";
     const BINARY: &[u8] = b"\x7fELF not really a shared library";
@@ -117,7 +117,7 @@ mod tests {
 
     #[test]
     fn archive_has_the_fmi_layout_deflated() {
-        let dir = TempDir::new("fmu-build-test").unwrap();
+        let dir = tempfile::tempdir().unwrap();
         let out = package(&dir);
         let mut archive = ZipArchive::new(File::open(&out).unwrap()).unwrap();
         let names: Vec<_> = archive.file_names().collect();
@@ -153,7 +153,7 @@ mod tests {
 
     #[test]
     fn rewriting_replaces_the_fmu_and_extract_round_trips() {
-        let dir = TempDir::new("fmu-build-test").unwrap();
+        let dir = tempfile::tempdir().unwrap();
         fs::create_dir_all(dir.path().join("sub/dir")).unwrap();
         fs::write(dir.path().join("sub/dir/M.fmu"), b"stale").unwrap();
         let out = package(&dir);
@@ -167,7 +167,7 @@ mod tests {
 
     #[test]
     fn icon_and_documentation_are_optional() {
-        let dir = TempDir::new("fmu-build-test").unwrap();
+        let dir = tempfile::tempdir().unwrap();
         let out = dir.path().join("M.fmu");
         let bare = Content { model_description: XML, icon: None, documentation: None };
         write_fmu(&out, &bare, "M", BINARY).unwrap();
@@ -181,7 +181,7 @@ mod tests {
 
     #[test]
     fn failed_write_leaves_no_temporary_file() {
-        let dir = TempDir::new("fmu-build-test").unwrap();
+        let dir = tempfile::tempdir().unwrap();
         // The target is an existing directory, so the final rename fails.
         let out = dir.path().join("M.fmu");
         fs::create_dir(&out).unwrap();

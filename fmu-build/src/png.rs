@@ -1,8 +1,11 @@
-//! A minimal PNG encoder: 8-bit RGB, no filtering, the image data compressed by [`deflate`]
-//! with matches at the previous pixel and the previous row. Writing it by hand keeps fmu-build
-//! free of an image crate.
+//! A minimal PNG encoder: 8-bit RGB, no filtering, the image data zlib-compressed by `flate2`
+//! and the chunks checksummed by `crc32fast` (both already in the build through `zip`). Only the
+//! chunk framing is written here: the `png` crate would bring three more crates and a second
+//! `miniz_oxide` for these 20 lines.
 
-use crate::deflate;
+use flate2::write::ZlibEncoder;
+use flate2::Compression;
+use std::io::Write;
 
 /// The eight bytes every PNG starts with.
 pub const SIGNATURE: [u8; 8] = [0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1a, b'\n'];
@@ -26,8 +29,7 @@ pub fn encode_rgb(width: u32, height: u32, rgb: &[u8]) -> Vec<u8> {
 
     let mut png = SIGNATURE.to_vec();
     chunk(&mut png, b"IHDR", &ihdr);
-    // The same byte of the previous pixel, and of the previous row (its filter byte included).
-    chunk(&mut png, b"IDAT", &deflate::zlib(&raw, &[3, row + 1]));
+    chunk(&mut png, b"IDAT", &zlib(&raw));
     chunk(&mut png, b"IEND", &[]);
     png
 }
@@ -39,28 +41,24 @@ fn chunk(png: &mut Vec<u8>, kind: &[u8; 4], data: &[u8]) {
     let start = png.len();
     png.extend_from_slice(kind);
     png.extend_from_slice(data);
-    let crc = crc32(&png[start..]);
+    let crc = crc32fast::hash(&png[start..]);
     png.extend_from_slice(&crc.to_be_bytes());
 }
 
-/// CRC-32 (ISO 3309, reflected polynomial 0xedb88320), as PNG chunks use it.
-pub fn crc32(data: &[u8]) -> u32 {
-    let mut crc = !0u32;
-    for &byte in data {
-        crc ^= u32::from(byte);
-        for _ in 0..8 {
-            crc = if crc & 1 == 1 { (crc >> 1) ^ 0xedb8_8320 } else { crc >> 1 };
-        }
-    }
-    !crc
+/// The zlib stream (RFC 1950) of `data`, at the best compression.
+fn zlib(data: &[u8]) -> Vec<u8> {
+    let mut encoder = ZlibEncoder::new(Vec::new(), Compression::best());
+    encoder.write_all(data).expect("writing to a Vec cannot fail");
+    encoder.finish().expect("writing to a Vec cannot fail")
 }
 
 #[cfg(test)]
 pub mod decode {
     //! A decoder for exactly what [`super::encode_rgb`] writes: chunk CRCs, IHDR, the zlib
-    //! stream (inflated independently of the encoder), unfiltered scanlines.
+    //! stream, unfiltered scanlines.
 
-    use super::{crc32, SIGNATURE};
+    use super::SIGNATURE;
+    use std::io::Read;
 
     #[derive(Debug)]
     pub struct Image {
@@ -81,7 +79,7 @@ pub mod decode {
             let length = be32(&rest[at..]) as usize;
             let body = &rest[at + 4..at + 8 + length];
             let crc = be32(&rest[at + 8 + length..]);
-            if crc32(body) != crc {
+            if crc32fast::hash(body) != crc {
                 return Err(format!("bad CRC in chunk {:?}", &body[..4]));
             }
             chunks.push((body[..4].to_vec(), body[4..].to_vec()));
@@ -98,7 +96,10 @@ pub mod decode {
         }
         let zlib: Vec<u8> =
             chunks.iter().filter(|(k, _)| k == b"IDAT").flat_map(|(_, d)| d.clone()).collect();
-        let raw = crate::deflate::inflate::zlib(&zlib)?;
+        let mut raw = Vec::new();
+        flate2::read::ZlibDecoder::new(zlib.as_slice())
+            .read_to_end(&mut raw)
+            .map_err(|e| format!("image data: {e}"))?;
         let row = width as usize * 3;
         if raw.len() != (row + 1) * height as usize {
             return Err(format!("{} bytes of image data for {width}x{height}", raw.len()));
@@ -118,12 +119,6 @@ pub mod decode {
 mod tests {
     use super::decode::decode;
     use super::*;
-
-    #[test]
-    fn checksums_match_the_reference_values() {
-        assert_eq!(crc32(b"IEND"), 0xae42_6082);
-        assert_eq!(crc32(b"123456789"), 0xcbf4_3926);
-    }
 
     #[test]
     fn round_trips_through_the_decoder() {

@@ -1,11 +1,9 @@
 //! Runs a packaged FMU through its C API, as a co-simulation master does.
 
-use crate::dylib::Library;
 use crate::error::{Context, Error, Result};
 use crate::fmi2::{self, Api, CallbackFunctions, CallbackLogger, Component, Status};
 use crate::model::{Experiment, ModelDescription};
 use crate::package;
-use crate::tempdir::TempDir;
 use std::borrow::Cow;
 use std::ffi::{c_char, CStr, CString};
 use std::fmt::{Display, Write as _};
@@ -62,7 +60,10 @@ impl Range {
 
 /// Extracts the FMU at `fmu` into a temp dir and simulates its DefaultExperiment from there.
 pub fn run(fmu: &Path) -> Result<Report> {
-    let dir = TempDir::new("fmu-build-run")?;
+    let dir = tempfile::Builder::new()
+        .prefix("fmu-build-run")
+        .tempdir()
+        .context("creating a temp dir to extract the FMU into")?;
     package::extract(fmu, dir.path())?;
     let xml_path = dir.path().join(package::MODEL_DESCRIPTION);
     let xml =
@@ -73,7 +74,7 @@ pub fn run(fmu: &Path) -> Result<Report> {
         *vr = model.real_value_reference(name)?;
     }
     let binary = dir.path().join(package::binary_entry(&model.model_identifier));
-    let library = Library::open(&binary)?;
+    let library = fmi2::open(&binary)?;
     // SAFETY: the binary is an FMI 2.0 one, as its model description says; `api` is declared
     // after `library`, so it goes out of scope before the library is closed.
     let api = unsafe { Api::load(&library)? };
