@@ -7,6 +7,7 @@
 //! - [`simulation`]: model + solver + time, independent of FMI; [`outputs`]:
 //!   the outputs as one function of time, state and inputs.
 //! - [`fmi2`]: the FMI 2.0 C API, its state machine and logging.
+//! - [`resource_uri`]: the resource location's `file` URI as a path of this platform.
 //! - [`model_description`], [`values`]: the interface generated from
 //!   `modelDescription/modelDescription.xml` and the variable values.
 #![deny(unsafe_op_in_unsafe_fn)]
@@ -16,6 +17,7 @@ pub mod fmi2;
 pub mod model_description;
 pub mod outputs;
 pub mod physics;
+pub mod resource_uri;
 pub mod simulation;
 pub mod solver;
 pub mod values;

@@ -157,15 +157,23 @@ pub unsafe extern "C" fn fmi2Instantiate(
                 ))
             }
         };
+        // The model reads no resource files, so an unusable location is only worth a warning.
+        let resources = match crate::resource_uri::resource_dir(resources.as_deref()) {
+            Ok(dir) => dir.map_or("none".into(), |dir| dir.display().to_string()),
+            Err(e) => {
+                let message = format!(
+                    "fmi2Instantiate: fmuResourceLocation {e}; this FMU reads \
+                                       no resources, so it goes on without them"
+                );
+                logger.log(Status::Warning, Category::StatusWarning, &message);
+                "unusable".into()
+            }
+        };
         let instance = Instance::new(logger, interface);
         instance.logger.log(
             Status::Ok,
             Category::Events,
-            &format!(
-                "instantiated ({}, resources {})",
-                interface.name(),
-                resources.as_deref().unwrap_or("none")
-            ),
+            &format!("instantiated ({}, resources {resources})", interface.name()),
         );
         Some(Box::new(instance))
     });
