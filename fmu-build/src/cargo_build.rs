@@ -1,6 +1,7 @@
 //! Builds the FMU's shared library with cargo.
 
 use crate::error::{Context, Error, Result};
+use crate::platform::{Platform, Toolchain};
 use std::env;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -28,11 +29,11 @@ impl Binary {
         }
     }
 
-    /// The built library, relative to the target directory of its build.
-    fn output(self) -> &'static str {
+    /// The built library for `platform`, relative to the `release` directory of its build.
+    fn output(self, platform: &Platform) -> String {
         match self {
-            Binary::Pendulum { .. } => "release/libfibre_pendulum.so",
-            Binary::Controller => "release/examples/libpd_controller.so",
+            Binary::Pendulum { .. } => platform.library_file("fibre_pendulum"),
+            Binary::Controller => format!("examples/{}", platform.library_file("pd_controller")),
         }
     }
 }
@@ -71,10 +72,19 @@ mod tests {
     }
 
     #[test]
-    fn variants_build_in_their_own_target_directory() {
+    fn variants_and_foreign_platforms_build_in_their_own_target_directory() {
+        let [host, windows, _] = &crate::platform::PLATFORMS;
         let t = Path::new("/t");
-        assert_eq!(build_dir(t, None), PathBuf::from("/t"));
-        assert_eq!(build_dir(t, Some(0)), PathBuf::from("/t/variants/n_masses-0"));
+        assert_eq!(build_dir(t, None, host), PathBuf::from("/t"));
+        assert_eq!(build_dir(t, Some(0), host), PathBuf::from("/t/variants/n_masses-0"));
+        assert_eq!(build_dir(t, Some(0), windows), PathBuf::from("/t/variants/n_masses-0/cross"));
+        let built = release_dir(t, windows);
+        assert_eq!(built, PathBuf::from("/t/x86_64-pc-windows-gnu/release"));
+        assert_eq!(
+            built.join(Binary::Controller.output(windows)),
+            built.join("examples/pd_controller.dll")
+        );
+        assert_eq!(release_dir(t, host), PathBuf::from("/t/release"));
     }
 }
 
@@ -90,29 +100,52 @@ pub struct Built {
 }
 
 /// The target directory of a build: `target_dir` for the default, `target_dir/variants/
-/// n_masses-N` for a variant, so that variants and the default do not rebuild each other.
-pub fn build_dir(target_dir: &Path, n_masses: Option<usize>) -> PathBuf {
-    match n_masses {
+/// n_masses-N` for a variant, so that variants and the default do not rebuild each other; in its
+/// `cross` subdirectory for a foreign platform (another cargo, whose builds would replace the
+/// host's).
+pub fn build_dir(target_dir: &Path, n_masses: Option<usize>, platform: &Platform) -> PathBuf {
+    let dir = match n_masses {
         None => target_dir.to_path_buf(),
         Some(n) => target_dir.join("variants").join(format!("n_masses-{n}")),
+    };
+    match platform.toolchain {
+        Toolchain::Host => dir,
+        Toolchain::Debian { .. } => dir.join("cross"),
+    }
+}
+
+/// Where cargo puts a release build in the target directory `dir`: with `--target` (foreign
+/// platforms), in a folder named after the target.
+fn release_dir(dir: &Path, platform: &Platform) -> PathBuf {
+    match platform.toolchain {
+        Toolchain::Host => dir.join("release"),
+        Toolchain::Debian { .. } => dir.join(platform.rust_target).join("release"),
     }
 }
 
 /// Runs `cargo build --release -p fibre-pendulum` for `binary` (with `FIBRE_PENDULUM_N_MASSES`
-/// for a pendulum variant) and returns the built shared library and its model description.
-pub fn build_library(root: &Path, target_dir: &Path, binary: Binary) -> Result<Built> {
-    let cargo = env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let mut args =
+/// for a pendulum variant) on `platform` and returns the built shared library and its model
+/// description.
+pub fn build_library(
+    root: &Path,
+    target_dir: &Path,
+    binary: Binary,
+    platform: &Platform,
+) -> Result<Built> {
+    platform.check_toolchain(on_path)?;
+    let cargo = platform.cargo();
+    let mut args: Vec<&str> =
         vec!["build", "--release", "-p", PACKAGE, "--message-format=json-render-diagnostics"];
     args.extend(binary.target_args());
-    let command = format!("{} {}", cargo.to_string_lossy(), args.join(" "));
+    args.extend(cargo.args.iter().map(String::as_str));
+    let command = format!("{} {}", cargo.program.to_string_lossy(), args.join(" "));
     let n_masses = match binary {
         Binary::Pendulum { n_masses } => n_masses,
         Binary::Controller => None,
     };
-    let dir = build_dir(target_dir, n_masses);
-    let mut cmd = Command::new(&cargo);
-    cmd.args(args).current_dir(root).env("CARGO_TARGET_DIR", &dir);
+    let dir = build_dir(target_dir, n_masses, platform);
+    let mut cmd = Command::new(&cargo.program);
+    cmd.args(args).current_dir(root).env("CARGO_TARGET_DIR", &dir).envs(cargo.env);
     match n_masses {
         Some(n) => cmd.env(N_MASSES_ENV, n.to_string()),
         None => cmd.env_remove(N_MASSES_ENV),
@@ -134,7 +167,7 @@ pub fn build_library(root: &Path, target_dir: &Path, binary: Binary) -> Result<B
         }
         Binary::Controller => root.join("examples/pd_controller/modelDescription.xml"),
     };
-    let library = dir.join(binary.output());
+    let library = release_dir(&dir, platform).join(binary.output(platform));
     for file in [&library, &model_description] {
         if !file.is_file() {
             return Err(Error::new(format!(
@@ -173,4 +206,15 @@ fn json_string(s: &str) -> Option<String> {
             c => out.push(c),
         }
     }
+}
+
+/// Whether `program` is an executable file in a directory of `PATH`.
+fn on_path(program: &str) -> bool {
+    use std::os::unix::fs::PermissionsExt;
+    env::var_os("PATH").is_some_and(|path| {
+        env::split_paths(&path).any(|dir| {
+            std::fs::metadata(dir.join(program))
+                .is_ok_and(|m| m.is_file() && m.permissions().mode() & 0o111 != 0)
+        })
+    })
 }

@@ -1,12 +1,13 @@
 //! Builds the FibrePendulum library, packages it as an FMI 2.0 co-simulation FMU (with an icon and
 //! HTML documentation generated from the model description) and runs the packaged binary over the
 //! model's DefaultExperiment, as a master would. With `--controller` it packages the closed-loop
-//! example's PD controller (`examples/pd_controller`) instead.
+//! example's PD controller (`examples/pd_controller`) instead. `--platforms` adds binaries for
+//! other platforms, cross-compiled (platform.rs).
 
-// The FMU's platform folder is linux64, and the logger relies on the x86_64 SysV calling
-// convention (see runner.rs).
+// The host platform is x86_64 Linux (platform.rs), and the logger relies on the x86_64 SysV
+// calling convention (see runner.rs).
 #[cfg(not(all(target_os = "linux", target_arch = "x86_64")))]
-compile_error!("fmu-build packages and runs linux64 (x86_64 Linux) binaries only");
+compile_error!("fmu-build runs on x86_64 Linux only (it cross-compiles the other platforms)");
 
 mod cargo_build;
 mod documentation;
@@ -15,18 +16,21 @@ mod fmi2;
 mod icon;
 mod model;
 mod package;
+mod platform;
 mod png;
 mod runner;
 
 use cargo_build::Binary;
 use error::{Context, Error, Result};
 use model::ModelDescription;
+use platform::Platform;
 use std::ffi::OsString;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 const USAGE: &str = "\
 Usage: cargo run --release -p fmu-build -- [--out PATH] [--n-masses N] [--no-run] [--controller]
+                                           [--platforms LIST]
 
 Builds the fibre-pendulum library in release mode, packages it with the modelDescription.xml its
 build script generated (from modelDescription/modelDescription.xml), the icon model.png and
@@ -41,14 +45,30 @@ Options:
   --no-run      package only; do not load and simulate the FMU
   --controller  package the closed-loop example's PD controller (examples/pd_controller, with
                 its modelDescription.xml) as PdController.fmu instead; packages only
+  --platforms LIST
+                the binaries to pack: `host` (default: x86_64 Linux, built with this cargo),
+                `all` (every platform with a folder of its own in an FMI 2.0 FMU: x86_64-linux
+                and x86_64-windows) or platform names separated by commas. The foreign ones are
+                cross-compiled with Debian's Rust and linkers, which .ci/cross-toolchains.sh
+                installs (apt). aarch64-linux shares FMI 2.0's binaries/linux64 with x86_64-linux,
+                so it gets an FMU of its own. The FMU is run only if it has the host's binary.
   --help        print this help";
 
-#[derive(Debug, Default, PartialEq)]
+#[derive(Debug, PartialEq)]
 struct Options {
     out: Option<PathBuf>,
     n_masses: Option<usize>,
     no_run: bool,
     controller: bool,
+    /// The platforms to build, the host's (if chosen) first.
+    platforms: Vec<&'static Platform>,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        let platforms = vec![platform::host()];
+        Self { out: None, n_masses: None, no_run: false, controller: false, platforms }
+    }
 }
 
 /// Parses the arguments; `None` means help was asked for.
@@ -63,6 +83,14 @@ fn parse_args(args: impl IntoIterator<Item = OsString>) -> Result<Option<Options
             Some("--out") => {
                 let path = args.next().ok_or_else(|| Error::new("--out needs a path"))?;
                 options.out = Some(path.into());
+            }
+            Some("--platforms") => {
+                let list = args.next().ok_or_else(|| Error::new("--platforms needs a list"))?;
+                let list = list.to_str().ok_or_else(|| Error::new("--platforms: not UTF-8"))?;
+                let mut platforms = platform::parse_list(list)?;
+                // The host's build also writes the model description the others must match.
+                platforms.sort_by_key(|p| *p != platform::host());
+                options.platforms = platforms;
             }
             Some("--n-masses") => {
                 let n = args.next().ok_or_else(|| Error::new("--n-masses needs a number"))?;
@@ -107,12 +135,28 @@ fn run(options: &Options) -> Result<()> {
         (true, None) => Binary::Controller,
         (false, n_masses) => Binary::Pendulum { n_masses },
     };
-    let built = cargo_build::build_library(&root, &target_dir, binary)?;
-    let library = built.library;
-
-    let xml_path = built.model_description;
-    let xml =
-        std::fs::read_to_string(&xml_path).context(format!("reading {}", xml_path.display()))?;
+    let mut xml_path = PathBuf::new();
+    let mut xml = String::new();
+    let mut libraries = Vec::new();
+    for platform in &options.platforms {
+        let built = cargo_build::build_library(&root, &target_dir, binary, platform)?;
+        let path = built.model_description;
+        let text = std::fs::read_to_string(&path).context(format!("reading {}", path.display()))?;
+        if xml_path.as_os_str().is_empty() {
+            (xml_path, xml) = (path, text);
+        } else if text != xml {
+            return Err(Error::new(format!(
+                "{} differs from {}: the {} build generated another model description than the                  {} build from the same sources",
+                path.display(),
+                xml_path.display(),
+                platform.name,
+                options.platforms[0].name
+            )));
+        }
+        let bytes = std::fs::read(&built.library)
+            .context(format!("reading {}", built.library.display()))?;
+        libraries.push((*platform, bytes));
+    }
     let model = ModelDescription::parse(&xml).context(xml_path.display())?;
     // The pendulum's icon and documentation are drawn from its geometry and equations; the
     // controller's model description says all there is to say about it.
@@ -132,15 +176,26 @@ fn run(options: &Options) -> Result<()> {
         icon: extras.as_ref().map(|(icon, _)| icon.as_slice()),
         documentation: extras.as_ref().map(|(_, html)| html.as_bytes()),
     };
-    let binary_bytes = std::fs::read(&library).context(format!("reading {}", library.display()))?;
     let fmu = match &options.out {
         Some(out) => out.clone(),
         None => target_dir.join("fmu").join(format!("{}.fmu", model.model_identifier)),
     };
-    package::write_fmu(&fmu, &content, &model.model_identifier, &binary_bytes)?;
+    let binaries: Vec<package::Binary> =
+        libraries.iter().map(|(platform, bytes)| package::Binary { platform, bytes }).collect();
+    package::write_fmu(&fmu, &content, &model.model_identifier, &binaries)?;
     let size = std::fs::metadata(&fmu).context(fmu.display())?.len();
     println!("FMU:              {} ({size} bytes)", fmu.display());
+    let folders: Vec<String> =
+        options.platforms.iter().map(|p| format!("{} ({})", p.fmi2_folder, p.name)).collect();
+    println!("binaries:         {}", folders.join(", "));
     if options.no_run || binary == Binary::Controller {
+        return Ok(());
+    }
+    if !options.platforms.contains(&platform::host()) {
+        println!(
+            "not run:          the FMU has no binary for this machine ({})",
+            platform::host().name
+        );
         return Ok(());
     }
 
@@ -189,6 +244,12 @@ mod tests {
         assert_eq!(options.n_masses, Some(0));
         assert!(options.no_run && !options.controller);
         assert!(parse(&["--controller"]).unwrap().unwrap().controller);
+        let names = |args: &[&str]| -> Vec<&str> {
+            parse(args).unwrap().unwrap().platforms.iter().map(|p| p.name).collect()
+        };
+        assert_eq!(names(&[]), ["x86_64-linux"]);
+        assert_eq!(names(&["--platforms", "win64,linux64"]), ["x86_64-linux", "x86_64-windows"]);
+        assert_eq!(names(&["--platforms", "aarch64"]), ["aarch64-linux"]);
         assert_eq!(parse(&["--out", "a", "--help"]).unwrap(), None);
     }
 
@@ -198,5 +259,7 @@ mod tests {
         assert!(parse(&["--frobnicate"]).is_err());
         assert!(parse(&["--n-masses", "51"]).is_err());
         assert!(parse(&["--n-masses", "-1"]).is_err());
+        assert!(parse(&["--platforms"]).is_err());
+        assert!(parse(&["--platforms", "linux64,aarch64"]).is_err());
     }
 }

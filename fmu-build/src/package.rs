@@ -1,6 +1,7 @@
 //! The FMU archive: writing it (atomically) and extracting it.
 
 use crate::error::{Context, Result};
+use crate::platform::Platform;
 use std::fs::{self, File};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -9,8 +10,6 @@ use zip::{CompressionMethod, ZipArchive, ZipWriter};
 
 /// The archive path of the model description.
 pub const MODEL_DESCRIPTION: &str = "modelDescription.xml";
-/// The FMI 2.0 platform folder of the binary this tool packages.
-const PLATFORM: &str = "linux64";
 /// The archive path of the FMU's icon (FMI 2.0: a PNG at the root).
 pub const ICON: &str = "model.png";
 /// The archive path of the documentation's entry point (FMI 2.0: `documentation/index.html`).
@@ -24,9 +23,17 @@ pub struct Content<'a> {
     pub documentation: Option<&'a [u8]>,
 }
 
-/// The archive path of the shared library for `model_identifier`.
-pub fn binary_entry(model_identifier: &str) -> String {
-    format!("binaries/{PLATFORM}/{model_identifier}.so")
+/// One platform's shared library.
+#[derive(Debug, Clone, Copy)]
+pub struct Binary<'a> {
+    pub platform: &'a Platform,
+    pub bytes: &'a [u8],
+}
+
+/// The archive path of the FMI 2.0 shared library for `model_identifier` on `platform`.
+pub fn binary_entry(platform: &Platform, model_identifier: &str) -> String {
+    let (folder, extension) = (platform.fmi2_folder, platform.library_extension);
+    format!("binaries/{folder}/{model_identifier}.{extension}")
 }
 
 /// Writes the FMU to `out` via a temporary file in the same directory, then renames it into place.
@@ -34,7 +41,7 @@ pub fn write_fmu(
     out: &Path,
     content: &Content,
     model_identifier: &str,
-    binary: &[u8],
+    binaries: &[Binary],
 ) -> Result<()> {
     let dir = match out.parent() {
         Some(dir) if !dir.as_os_str().is_empty() => dir,
@@ -45,7 +52,7 @@ pub fn write_fmu(
     let written = File::create(&temp)
         .context(format!("creating {}", temp.display()))
         .and_then(|file| {
-            let file = write_archive(file, content, model_identifier, binary)
+            let file = write_archive(file, content, model_identifier, binaries)
                 .context(format!("writing {}", temp.display()))?;
             file.sync_all().context(format!("syncing {}", temp.display()))
         })
@@ -72,7 +79,7 @@ fn write_archive(
     file: File,
     content: &Content,
     model_identifier: &str,
-    binary: &[u8],
+    binaries: &[Binary],
 ) -> zip::result::ZipResult<File> {
     let options = SimpleFileOptions::default().compression_method(CompressionMethod::Deflated);
     let executable = options.unix_permissions(0o755);
@@ -90,9 +97,11 @@ fn write_archive(
         zip.write_all(documentation)?;
     }
     zip.add_directory("binaries/", executable)?;
-    zip.add_directory(format!("binaries/{PLATFORM}/"), executable)?;
-    zip.start_file(binary_entry(model_identifier), executable)?;
-    zip.write_all(binary)?;
+    for binary in binaries {
+        zip.add_directory(format!("binaries/{}/", binary.platform.fmi2_folder), executable)?;
+        zip.start_file(binary_entry(binary.platform, model_identifier), executable)?;
+        zip.write_all(binary.bytes)?;
+    }
     zip.finish()
 }
 
@@ -104,6 +113,7 @@ mod tests {
 
     const XML: &[u8] = b"<fmiModelDescription/>";
     const BINARY: &[u8] = b"\x7fELF not really a shared library";
+    const DLL: &[u8] = b"MZ not really a DLL";
     const PNG: &[u8] = b"\x89PNG not really an image";
     const HTML: &[u8] = b"<!DOCTYPE html><title>M</title>";
     const CONTENT: Content =
@@ -111,8 +121,12 @@ mod tests {
 
     fn package(dir: &TempDir) -> PathBuf {
         let out = dir.path().join("sub/dir/M.fmu");
-        write_fmu(&out, &CONTENT, "M", BINARY).unwrap();
+        write_fmu(&out, &CONTENT, "M", &linux64()).unwrap();
         out
+    }
+
+    fn linux64() -> [Binary<'static>; 1] {
+        [Binary { platform: crate::platform::host(), bytes: BINARY }]
     }
 
     #[test]
@@ -160,7 +174,8 @@ mod tests {
         let unpacked = dir.path().join("unpacked");
         extract(&out, &unpacked).unwrap();
         assert_eq!(fs::read(unpacked.join(MODEL_DESCRIPTION)).unwrap(), XML);
-        assert_eq!(fs::read(unpacked.join(binary_entry("M"))).unwrap(), BINARY);
+        let entry = binary_entry(crate::platform::host(), "M");
+        assert_eq!(fs::read(unpacked.join(entry)).unwrap(), BINARY);
         assert_eq!(fs::read(unpacked.join(ICON)).unwrap(), PNG);
         assert_eq!(fs::read(unpacked.join(DOCUMENTATION)).unwrap(), HTML);
     }
@@ -170,7 +185,7 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let out = dir.path().join("M.fmu");
         let bare = Content { model_description: XML, icon: None, documentation: None };
-        write_fmu(&out, &bare, "M", BINARY).unwrap();
+        write_fmu(&out, &bare, "M", &linux64()).unwrap();
         let archive = ZipArchive::new(File::open(&out).unwrap()).unwrap();
         let names: Vec<_> = archive.file_names().collect();
         assert_eq!(
@@ -180,13 +195,38 @@ mod tests {
     }
 
     #[test]
+    fn each_platform_has_its_folder_and_its_library_name() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("M.fmu");
+        let [linux, windows, _] = &crate::platform::PLATFORMS;
+        let binaries =
+            [Binary { platform: linux, bytes: BINARY }, Binary { platform: windows, bytes: DLL }];
+        write_fmu(&out, &CONTENT, "M", &binaries).unwrap();
+        let mut archive = ZipArchive::new(File::open(&out).unwrap()).unwrap();
+        let names: Vec<_> = archive.file_names().filter(|n| n.starts_with("binaries/")).collect();
+        assert_eq!(
+            names,
+            [
+                "binaries/",
+                "binaries/linux64/",
+                "binaries/linux64/M.so",
+                "binaries/win64/",
+                "binaries/win64/M.dll"
+            ]
+        );
+        let mut bytes = Vec::new();
+        archive.by_name("binaries/win64/M.dll").unwrap().read_to_end(&mut bytes).unwrap();
+        assert_eq!(bytes, DLL);
+    }
+
+    #[test]
     fn failed_write_leaves_no_temporary_file() {
         let dir = tempfile::tempdir().unwrap();
         // The target is an existing directory, so the final rename fails.
         let out = dir.path().join("M.fmu");
         fs::create_dir(&out).unwrap();
         fs::write(out.join("keep"), b"").unwrap();
-        assert!(write_fmu(&out, &CONTENT, "M", BINARY).is_err());
+        assert!(write_fmu(&out, &CONTENT, "M", &linux64()).is_err());
         let left: Vec<_> = fs::read_dir(dir.path()).unwrap().collect();
         assert_eq!(left.len(), 1);
     }

@@ -1,0 +1,268 @@
+//! The platforms an FMU can carry a binary for, and how each one's library is built.
+//!
+//! One table row per platform; the FMI 3.0 folder of each is data already, for the FMI 3.0 FMU.
+
+use crate::error::{Error, Result};
+use std::path::Path;
+
+/// How a platform's library is compiled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Toolchain {
+    /// The cargo that runs fmu-build, for the machine it runs on.
+    Host,
+    /// Debian's Rust (rustc-web, whose std is rebuilt for the target from rust-web-src with
+    /// `-Zbuild-std`, since Debian packages no std of this Rust for these targets) with the C
+    /// linker of the target.
+    Debian { linker: &'static str },
+}
+
+/// A platform of the FMI standard's `binaries/` folder.
+#[derive(Debug, PartialEq, Eq)]
+pub struct Platform {
+    /// The name on the command line: FMI 3.0's platform tuple (`<arch>-<os>`).
+    pub name: &'static str,
+    /// Further names accepted on the command line.
+    pub aliases: &'static [&'static str],
+    /// The folder under `binaries/` in an FMI 2.0 FMU. FMI 2.0 names only `win32`, `win64`,
+    /// `linux32`, `linux64`, `darwin32` and `darwin64` (section 2.3), by word size and not by
+    /// architecture; fmpy 0.3.32 and FMI Library load (and fmpy compiles into) `linux64` on 64-bit
+    /// ARM Linux too, so that is the folder an FMI 2.0 importer on aarch64 opens.
+    pub fmi2_folder: &'static str,
+    /// The folder under `binaries/` in an FMI 3.0 FMU (FMI 3.0, 2.5.1.4: the platform tuple).
+    pub fmi3_folder: &'static str,
+    /// The Rust target triple.
+    pub rust_target: &'static str,
+    /// The file name of a library called `name`, as the target's linker writes it.
+    pub library_prefix: &'static str,
+    pub library_extension: &'static str,
+    pub toolchain: Toolchain,
+}
+
+/// Every platform fmu-build can build. The first is the machine fmu-build runs on.
+pub const PLATFORMS: [Platform; 3] = [
+    Platform {
+        name: "x86_64-linux",
+        aliases: &["linux64", "host"],
+        fmi2_folder: "linux64",
+        fmi3_folder: "x86_64-linux",
+        rust_target: "x86_64-unknown-linux-gnu",
+        library_prefix: "lib",
+        library_extension: "so",
+        toolchain: Toolchain::Host,
+    },
+    Platform {
+        name: "x86_64-windows",
+        aliases: &["win64"],
+        fmi2_folder: "win64",
+        fmi3_folder: "x86_64-windows",
+        rust_target: "x86_64-pc-windows-gnu",
+        library_prefix: "",
+        library_extension: "dll",
+        toolchain: Toolchain::Debian { linker: "x86_64-w64-mingw32-gcc-posix" },
+    },
+    Platform {
+        name: "aarch64-linux",
+        aliases: &["aarch64"],
+        fmi2_folder: "linux64",
+        fmi3_folder: "aarch64-linux",
+        rust_target: "aarch64-unknown-linux-gnu",
+        library_prefix: "lib",
+        library_extension: "so",
+        toolchain: Toolchain::Debian { linker: "aarch64-linux-gnu-gcc" },
+    },
+];
+
+/// The platform fmu-build runs on (fmu-build compiles for x86_64 Linux only, see main.rs).
+pub fn host() -> &'static Platform {
+    &PLATFORMS[0]
+}
+
+/// The script of the project that installs the cross toolchains (with apt).
+pub const INSTALL_SCRIPT: &str = ".ci/cross-toolchains.sh";
+
+/// Debian's Rust and the std source it rebuilds for a target.
+const DEBIAN_RUSTC: &str = "/usr/bin/rustc";
+const DEBIAN_CARGO: &str = "/usr/bin/cargo";
+const DEBIAN_STD_SOURCE: &str = "/usr/lib/rustlib/src/rust/library/std/Cargo.toml";
+
+impl Platform {
+    /// The file name of the library `crate_name` on this platform.
+    pub fn library_file(&self, crate_name: &str) -> String {
+        format!("{}{crate_name}.{}", self.library_prefix, self.library_extension)
+    }
+
+    /// Checks that this platform's toolchain is installed; the error says what to install.
+    pub fn check_toolchain(&self, on_path: impl Fn(&str) -> bool) -> Result<()> {
+        let Toolchain::Debian { linker } = self.toolchain else { return Ok(()) };
+        let missing: Vec<&str> = [
+            (Path::new(DEBIAN_RUSTC).is_file(), "rustc-web"),
+            (Path::new(DEBIAN_CARGO).is_file(), "cargo-web"),
+            (Path::new(DEBIAN_STD_SOURCE).is_file(), "rust-web-src"),
+            (on_path(linker), self.linker_package()),
+        ]
+        .into_iter()
+        .filter_map(|(found, package)| (!found).then_some(package))
+        .collect();
+        if missing.is_empty() {
+            return Ok(());
+        }
+        Err(Error::new(format!(
+            "the {} binary needs Debian's Rust 1.96 with its std source and the linker {linker}, \
+             which are not installed: run `{INSTALL_SCRIPT}` (as root, or it uses sudo), or \
+             `apt-get install {}`",
+            self.name,
+            missing.join(" ")
+        )))
+    }
+
+    /// The Debian package of this platform's linker.
+    fn linker_package(&self) -> &'static str {
+        match self.rust_target {
+            "x86_64-pc-windows-gnu" => "gcc-mingw-w64-x86-64-posix",
+            "aarch64-unknown-linux-gnu" => "gcc-aarch64-linux-gnu",
+            _ => "a C compiler for the target",
+        }
+    }
+
+    /// The command line and environment of cargo for this platform, besides `build --release`.
+    pub fn cargo(&self) -> CargoInvocation {
+        match self.toolchain {
+            Toolchain::Host => CargoInvocation {
+                program: std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into()),
+                args: vec![],
+                env: vec![],
+            },
+            Toolchain::Debian { linker } => {
+                let linker_var = format!(
+                    "CARGO_TARGET_{}_LINKER",
+                    self.rust_target.to_uppercase().replace('-', "_")
+                );
+                CargoInvocation {
+                    program: DEBIAN_CARGO.into(),
+                    args: vec![
+                        "--target".into(),
+                        self.rust_target.into(),
+                        "-Zbuild-std=std,panic_unwind".into(),
+                    ],
+                    env: vec![
+                        ("RUSTC".into(), DEBIAN_RUSTC.into()),
+                        // -Zbuild-std is unstable; Debian's stable Rust allows it with this.
+                        ("RUSTC_BOOTSTRAP".into(), "1".into()),
+                        (linker_var, linker.into()),
+                    ],
+                }
+            }
+        }
+    }
+}
+
+/// What to run for one platform's `cargo build`.
+#[derive(Debug)]
+pub struct CargoInvocation {
+    pub program: std::ffi::OsString,
+    /// Arguments after `cargo build --release ...`.
+    pub args: Vec<String>,
+    pub env: Vec<(String, String)>,
+}
+
+/// Parses `--platforms`: `host`, `all`, or names (or aliases) separated by commas. `all` is every
+/// platform with a folder of its own in an FMI 2.0 FMU. Two platforms for one folder are refused.
+pub fn parse_list(list: &str) -> Result<Vec<&'static Platform>> {
+    let mut chosen: Vec<&'static Platform> = Vec::new();
+    for name in list.split(',').map(str::trim) {
+        if name == "all" {
+            for platform in &PLATFORMS {
+                if !chosen.iter().any(|c| c.fmi2_folder == platform.fmi2_folder) {
+                    chosen.push(platform);
+                }
+            }
+            continue;
+        }
+        let platform = PLATFORMS
+            .iter()
+            .find(|p| p.name == name || p.aliases.contains(&name))
+            .ok_or_else(|| Error::new(format!("unknown platform {name:?}; known: {}", names())))?;
+        if chosen.contains(&platform) {
+            continue;
+        }
+        if let Some(other) = chosen.iter().find(|c| c.fmi2_folder == platform.fmi2_folder) {
+            return Err(Error::new(format!(
+                "{} and {} both go to binaries/{} in an FMI 2.0 FMU (FMI 2.0 names Linux folders \
+                 by word size only, and importers on either machine open linux64): build one FMU \
+                 for each, e.g. --platforms {} --out <its own path>",
+                other.name, platform.name, platform.fmi2_folder, platform.name
+            )));
+        }
+        chosen.push(platform);
+    }
+    Ok(chosen)
+}
+
+/// The platform names, with their aliases and folders, for help and error messages.
+pub fn names() -> String {
+    let rows: Vec<String> = PLATFORMS
+        .iter()
+        .map(|p| {
+            format!(
+                "{} ({}; FMI 2.0 binaries/{}, FMI 3.0 binaries/{})",
+                p.name,
+                p.aliases.join(", "),
+                p.fmi2_folder,
+                p.fmi3_folder
+            )
+        })
+        .collect();
+    rows.join(", ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn names_of(list: &str) -> Vec<&'static str> {
+        parse_list(list).unwrap().iter().map(|p| p.name).collect()
+    }
+
+    #[test]
+    fn parses_names_aliases_and_all() {
+        assert_eq!(names_of("host"), ["x86_64-linux"]);
+        assert_eq!(names_of("linux64,win64"), ["x86_64-linux", "x86_64-windows"]);
+        assert_eq!(names_of("x86_64-windows, linux64, win64"), ["x86_64-windows", "x86_64-linux"]);
+        assert_eq!(names_of("all"), ["x86_64-linux", "x86_64-windows"]);
+        assert_eq!(names_of("aarch64"), ["aarch64-linux"]);
+    }
+
+    #[test]
+    fn refuses_two_binaries_for_one_folder_and_unknown_names() {
+        let error = parse_list("linux64,aarch64").unwrap_err().to_string();
+        assert!(error.contains("both go to binaries/linux64"), "{error}");
+        assert!(parse_list("all,aarch64-linux").is_err());
+        let error = parse_list("darwin64").unwrap_err().to_string();
+        assert!(error.contains("unknown platform \"darwin64\""), "{error}");
+    }
+
+    #[test]
+    fn library_files_and_cross_cargo_settings() {
+        let [linux, windows, arm] = &PLATFORMS;
+        assert_eq!(linux.library_file("m"), "libm.so");
+        assert_eq!(windows.library_file("m"), "m.dll");
+        assert_eq!(arm.library_file("m"), "libm.so");
+        let cargo = arm.cargo();
+        assert_eq!(cargo.program, "/usr/bin/cargo");
+        assert!(cargo.args.contains(&"aarch64-unknown-linux-gnu".to_string()));
+        let linker = (
+            "CARGO_TARGET_AARCH64_UNKNOWN_LINUX_GNU_LINKER".into(),
+            "aarch64-linux-gnu-gcc".into(),
+        );
+        assert!(cargo.env.contains(&linker), "{:?}", cargo.env);
+        assert!(linux.cargo().args.is_empty());
+    }
+
+    #[test]
+    fn a_missing_toolchain_says_what_to_install() {
+        let error = PLATFORMS[1].check_toolchain(|_| false).unwrap_err().to_string();
+        assert!(error.contains(INSTALL_SCRIPT), "{error}");
+        assert!(error.contains("gcc-mingw-w64-x86-64-posix"), "{error}");
+        assert!(host().check_toolchain(|_| false).is_ok());
+    }
+}
