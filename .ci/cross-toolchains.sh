@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# Installs (from Debian bookworm's packages, with apt) what building and testing the FMU's
+# foreign binaries needs; does nothing for what is already there. Run as root, or with sudo.
+#   win64 (x86_64-pc-windows-gnu): Debian's Rust 1.96 with its std source (rustc-web cargo-web
+#       rust-web-src: std is rebuilt with -Zbuild-std, since no Windows std of this Rust is
+#       packaged), the MinGW-w64 linker and C compiler, and Wine to run the test driver.
+#   aarch64 (aarch64-unknown-linux-gnu): the same Rust, the cross gcc with the arm64 glibc
+#       (libc6-dev-arm64-cross, also the loader QEMU runs against) and qemu-user.
+# rustc-web installs /usr/bin/rustc and /usr/bin/cargo; a rustup toolchain in ~/.cargo/bin stays
+# first on PATH, and fmu-build calls Debian's by their full path only for foreign platforms.
+set -euo pipefail
+
+# command (or file) that shows a package is there -> the package that brings it
+need=(
+    /usr/bin/rustc:rustc-web
+    /usr/bin/cargo:cargo-web
+    /usr/lib/rustlib/src/rust/library/std/Cargo.toml:rust-web-src
+    x86_64-w64-mingw32-gcc-posix:gcc-mingw-w64-x86-64-posix
+    x86_64-w64-mingw32-objdump:binutils-mingw-w64-x86-64
+    wine:wine
+    /usr/lib/wine/wine64:wine64
+    aarch64-linux-gnu-gcc:gcc-aarch64-linux-gnu
+    /usr/aarch64-linux-gnu/lib/libc.so.6:libc6-dev-arm64-cross
+    qemu-aarch64:qemu-user
+)
+
+missing=()
+for entry in "${need[@]}"; do
+    what="${entry%%:*}"
+    package="${entry##*:}"
+    if [[ "$what" == /* ]]; then
+        [ -e "$what" ] || missing+=("$package")
+    else
+        command -v "$what" >/dev/null 2>&1 || missing+=("$package")
+    fi
+done
+
+if [ "${#missing[@]}" -eq 0 ]; then
+    echo "cross toolchains already installed"
+    exit 0
+fi
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+echo "installing: ${missing[*]}"
+$SUDO apt-get update -q
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
