@@ -4,8 +4,10 @@
 #   win64 (x86_64-pc-windows-gnu): Debian's Rust 1.96 with its std source (rustc-web cargo-web
 #       rust-web-src: std is rebuilt with -Zbuild-std, since no Windows std of this Rust is
 #       packaged), the MinGW-w64 linker and C compiler, and Wine to run the test driver.
-#   aarch64 (aarch64-unknown-linux-gnu): the same Rust, the cross gcc with the arm64 glibc
-#       (libc6-dev-arm64-cross, also the loader QEMU runs against) and qemu-user.
+#   aarch64 (aarch64-unknown-linux-gnu): the same Rust with Debian's arm64 std (multiarch: adds
+#       the arm64 architecture to dpkg, which also brings libc6 to the version of the arm64 one),
+#       the cross gcc with the arm64 glibc (libc6-dev-arm64-cross, also the loader QEMU runs the
+#       driver against) and qemu-user.
 # rustc-web installs /usr/bin/rustc and /usr/bin/cargo; a rustup toolchain in ~/.cargo/bin stays
 # first on PATH, and fmu-build calls Debian's by their full path only for foreign platforms.
 set -euo pipefail
@@ -21,13 +23,14 @@ need=(
     /usr/lib/wine/wine64:wine64
     aarch64-linux-gnu-gcc:gcc-aarch64-linux-gnu
     /usr/aarch64-linux-gnu/lib/libc.so.6:libc6-dev-arm64-cross
+    /usr/lib/rustlib/aarch64-unknown-linux-gnu/lib:libstd-rust-web-dev:arm64
     qemu-aarch64:qemu-user
 )
 
 missing=()
 for entry in "${need[@]}"; do
     what="${entry%%:*}"
-    package="${entry##*:}"
+    package="${entry#*:}"
     if [[ "$what" == /* ]]; then
         [ -e "$what" ] || missing+=("$package")
     else
@@ -42,5 +45,8 @@ fi
 SUDO=""
 [ "$(id -u)" -eq 0 ] || SUDO="sudo"
 echo "installing: ${missing[*]}"
+if [[ " ${missing[*]} " == *":arm64 "* ]] && ! dpkg --print-foreign-architectures | grep -qx arm64; then
+    $SUDO dpkg --add-architecture arm64
+fi
 $SUDO apt-get update -q
 DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"

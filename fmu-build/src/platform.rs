@@ -10,10 +10,19 @@ use std::path::Path;
 pub enum Toolchain {
     /// The cargo that runs fmu-build, for the machine it runs on.
     Host,
-    /// Debian's Rust (rustc-web, whose std is rebuilt for the target from rust-web-src with
-    /// `-Zbuild-std`, since Debian packages no std of this Rust for these targets) with the C
-    /// linker of the target.
-    Debian { linker: &'static str },
+    /// Debian's Rust (rustc-web) with the C linker of the target and the target's std: Debian's
+    /// package (`libstd-rust-web-dev:<arch>`) where it has one, else rebuilt from rust-web-src
+    /// with `-Zbuild-std` (Windows: Debian packages a Windows std only for rustc 1.63).
+    Debian { linker: &'static str, std: Std },
+}
+
+/// Where a cross build's std comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Std {
+    /// Debian's package for the target's architecture (multiarch), named here.
+    Package(&'static str),
+    /// Rebuilt with the library from rust-web-src.
+    Rebuilt,
 }
 
 /// A platform of the FMI standard's `binaries/` folder.
@@ -58,7 +67,7 @@ pub const PLATFORMS: [Platform; 3] = [
         rust_target: "x86_64-pc-windows-gnu",
         library_prefix: "",
         library_extension: "dll",
-        toolchain: Toolchain::Debian { linker: "x86_64-w64-mingw32-gcc-posix" },
+        toolchain: Toolchain::Debian { linker: "x86_64-w64-mingw32-gcc-posix", std: Std::Rebuilt },
     },
     Platform {
         name: "aarch64-linux",
@@ -68,7 +77,10 @@ pub const PLATFORMS: [Platform; 3] = [
         rust_target: "aarch64-unknown-linux-gnu",
         library_prefix: "lib",
         library_extension: "so",
-        toolchain: Toolchain::Debian { linker: "aarch64-linux-gnu-gcc" },
+        toolchain: Toolchain::Debian {
+            linker: "aarch64-linux-gnu-gcc",
+            std: Std::Package("libstd-rust-web-dev:arm64"),
+        },
     },
 ];
 
@@ -80,10 +92,11 @@ pub fn host() -> &'static Platform {
 /// The script of the project that installs the cross toolchains (with apt).
 pub const INSTALL_SCRIPT: &str = ".ci/cross-toolchains.sh";
 
-/// Debian's Rust and the std source it rebuilds for a target.
+/// Debian's Rust, the std source it rebuilds for a target and where its std packages go.
 const DEBIAN_RUSTC: &str = "/usr/bin/rustc";
 const DEBIAN_CARGO: &str = "/usr/bin/cargo";
 const DEBIAN_STD_SOURCE: &str = "/usr/lib/rustlib/src/rust/library/std/Cargo.toml";
+const DEBIAN_RUSTLIB: &str = "/usr/lib/rustlib";
 
 impl Platform {
     /// The file name of the library `crate_name` on this platform.
@@ -93,11 +106,18 @@ impl Platform {
 
     /// Checks that this platform's toolchain is installed; the error says what to install.
     pub fn check_toolchain(&self, on_path: impl Fn(&str) -> bool) -> Result<()> {
-        let Toolchain::Debian { linker } = self.toolchain else { return Ok(()) };
+        let Toolchain::Debian { linker, std } = self.toolchain else { return Ok(()) };
+        let std = match std {
+            Std::Rebuilt => (Path::new(DEBIAN_STD_SOURCE).is_file(), "rust-web-src"),
+            Std::Package(package) => {
+                let dir = Path::new(DEBIAN_RUSTLIB).join(self.rust_target).join("lib");
+                (dir.is_dir(), package)
+            }
+        };
         let missing: Vec<&str> = [
             (Path::new(DEBIAN_RUSTC).is_file(), "rustc-web"),
             (Path::new(DEBIAN_CARGO).is_file(), "cargo-web"),
-            (Path::new(DEBIAN_STD_SOURCE).is_file(), "rust-web-src"),
+            std,
             (on_path(linker), self.linker_package()),
         ]
         .into_iter()
@@ -107,10 +127,11 @@ impl Platform {
             return Ok(());
         }
         Err(Error::new(format!(
-            "the {} binary needs Debian's Rust 1.96 with its std source and the linker {linker}, \
+            "the {} binary needs Debian's Rust 1.96 with a std for {} and the linker {linker}, \
              which are not installed: run `{INSTALL_SCRIPT}` (as root, or it uses sudo), or \
              `apt-get install {}`",
             self.name,
+            self.rust_target,
             missing.join(" ")
         )))
     }
@@ -132,25 +153,22 @@ impl Platform {
                 args: vec![],
                 env: vec![],
             },
-            Toolchain::Debian { linker } => {
+            Toolchain::Debian { linker, std } => {
                 let linker_var = format!(
                     "CARGO_TARGET_{}_LINKER",
                     self.rust_target.to_uppercase().replace('-', "_")
                 );
-                CargoInvocation {
-                    program: DEBIAN_CARGO.into(),
-                    args: vec![
-                        "--target".into(),
-                        self.rust_target.into(),
-                        "-Zbuild-std=std,panic_unwind".into(),
-                    ],
-                    env: vec![
-                        ("RUSTC".into(), DEBIAN_RUSTC.into()),
-                        // -Zbuild-std is unstable; Debian's stable Rust allows it with this.
-                        ("RUSTC_BOOTSTRAP".into(), "1".into()),
-                        (linker_var, linker.into()),
-                    ],
+                let mut args = vec!["--target".to_string(), self.rust_target.into()];
+                let mut env = vec![
+                    ("RUSTC".to_string(), DEBIAN_RUSTC.to_string()),
+                    (linker_var, linker.into()),
+                ];
+                if std == Std::Rebuilt {
+                    args.push("-Zbuild-std=std,panic_unwind".into());
+                    // -Zbuild-std is unstable; Debian's stable Rust allows it with this.
+                    env.push(("RUSTC_BOOTSTRAP".into(), "1".into()));
                 }
+                CargoInvocation { program: DEBIAN_CARGO.into(), args, env }
             }
         }
     }
@@ -255,6 +273,8 @@ mod tests {
             "aarch64-linux-gnu-gcc".into(),
         );
         assert!(cargo.env.contains(&linker), "{:?}", cargo.env);
+        assert!(!cargo.args.iter().any(|a| a.starts_with("-Zbuild-std")), "Debian's arm64 std");
+        assert!(windows.cargo().args.contains(&"-Zbuild-std=std,panic_unwind".to_string()));
         assert!(linux.cargo().args.is_empty());
     }
 
