@@ -199,7 +199,7 @@ pub fn parse_list(list: &str) -> Result<Vec<&'static Platform>> {
         let platform = PLATFORMS
             .iter()
             .find(|p| p.name == name || p.aliases.contains(&name))
-            .ok_or_else(|| Error::new(format!("unknown platform {name:?}; known: {}", names())))?;
+            .ok_or_else(|| Error::new(unknown(name)))?;
         if chosen.contains(&platform) {
             continue;
         }
@@ -214,6 +214,17 @@ pub fn parse_list(list: &str) -> Result<Vec<&'static Platform>> {
         chosen.push(platform);
     }
     Ok(chosen)
+}
+
+/// The message for a platform not in the table; macOS gets the way to add it on a Mac.
+fn unknown(name: &str) -> String {
+    let mac = if name.contains("darwin") || name.contains("mac") {
+        " (macOS binaries need Apple's SDK, which is not available here; docs/platforms.md says \
+         how to add binaries/darwin64 on a Mac)"
+    } else {
+        ""
+    };
+    format!("unknown platform {name:?}{mac}; known: {}", names())
 }
 
 /// The platform names, with their aliases and folders, for help and error messages.
@@ -257,6 +268,8 @@ mod tests {
         assert!(parse_list("all,aarch64-linux").is_err());
         let error = parse_list("darwin64").unwrap_err().to_string();
         assert!(error.contains("unknown platform \"darwin64\""), "{error}");
+        assert!(error.contains("docs/platforms.md"), "{error}");
+        assert!(!parse_list("win32").unwrap_err().to_string().contains("macOS"));
     }
 
     #[test]
