@@ -37,8 +37,11 @@ import argparse
 import dataclasses
 import importlib.metadata
 import math
+import re
 import shutil
+import subprocess
 import sys
+import tempfile
 import tomllib
 import zipfile
 from pathlib import Path
@@ -240,15 +243,17 @@ def write_tree(root: Path, exports=EXPORTS, fmu_dir: Path = FMU_DIR) -> list[Pat
 @dataclasses.dataclass(frozen=True)
 class Importer:
     name: str
-    distribution: str  # the PyPI package whose version names the result directory
+    version: Callable[[], str]  # names the result directory
     types: tuple  # cross-check types it imports
     versions: tuple  # FMI versions it was checked with here (libcosimpy 0.0.6 segfaults on FMI 3.0)
-    run: Callable  # (fmu, model, fmi_type, opt, in_table, outputs) -> Samples
+    run: Callable  # (fmu, model, fmi_type, opt, in_csv, outputs) -> masters.Samples
     how: str
 
-    @property
-    def version(self) -> str:
-        return importlib.metadata.version(self.distribution)
+
+def read_csv(path: Path) -> np.ndarray:
+    from fmpy.cross_check.validate_vendor_repo import read_csv as fmpy_read_csv
+
+    return fmpy_read_csv(str(path))
 
 
 def held(table: np.ndarray, name: str) -> Callable[[float], float]:
@@ -266,40 +271,66 @@ def input_functions(table: np.ndarray) -> dict:
     return {name: held(table, name) for name in table.dtype.names[1:]}
 
 
-def run_fmpy(fmu, model, fmi_type, opt, table, outputs):
-    return masters.run_fmpy(fmu, {}, opt["StepSize"], opt["StopTime"], tolerance=opt["RelTol"], signal=table,
+def run_fmpy(fmu, model, fmi_type, opt, in_csv, outputs):
+    return masters.run_fmpy(fmu, {}, opt["StepSize"], opt["StopTime"], tolerance=opt["RelTol"], signal=read_csv(in_csv),
                             outputs=outputs, fmi_type=FMI_TYPES[fmi_type], with_start=True)
 
 
-def run_libcosim(fmu, model, fmi_type, opt, table, outputs):
-    return masters.run_libcosim(fmu, {}, opt["StepSize"], opt["StopTime"], inputs=input_functions(table),
+def run_libcosim(fmu, model, fmi_type, opt, in_csv, outputs):
+    return masters.run_libcosim(fmu, {}, opt["StepSize"], opt["StopTime"], inputs=input_functions(read_csv(in_csv)),
                                 outputs=outputs, instance=model, with_start=True)
 
 
-def run_ecos(fmu, model, fmi_type, opt, table, outputs):
-    return masters.run_ecos(fmu, {}, opt["StepSize"], opt["StopTime"], inputs=input_functions(table),
+def run_ecos(fmu, model, fmi_type, opt, in_csv, outputs):
+    return masters.run_ecos(fmu, {}, opt["StepSize"], opt["StopTime"], inputs=input_functions(read_csv(in_csv)),
                             outputs=outputs, instance=model, with_start=True)
 
 
+def fmi_sim_version() -> str:
+    """``fmi-sim --version`` prints "fmi-sim X.Y.Z" (0.7.0 on stderr, exit code 1)."""
+    done = subprocess.run([shutil.which("fmi-sim"), "--version"], capture_output=True, text=True, timeout=60)
+    return re.search(r"fmi-sim (\S+)", done.stdout + done.stderr).group(1)
+
+
+def run_fmi_sim(fmu, model, fmi_type, opt, in_csv, outputs):
+    """fmi-sim's command line, which reads _in.csv and writes the cross-check CSV itself."""
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "out.csv"
+        command = [shutil.which("fmi-sim"), "-q", "--model", str(fmu), "-i", str(in_csv), "-o", str(out),
+                   {"cs": "co-simulation", "me": "model-exchange"}[fmi_type], "-s", repr(opt["StartTime"]),
+                   "-f", repr(opt["StopTime"]), "--output-interval", repr(opt["StepSize"]),
+                   "--tolerance", repr(opt["RelTol"])]
+        done = subprocess.run(command, capture_output=True, text=True, timeout=600)
+        if done.returncode != 0:
+            raise RuntimeError(f"fmi-sim exited with {done.returncode}: {done.stderr.strip().splitlines()[:1]}")
+        table = read_csv(out)
+    return masters.Samples(table["time"], {name: table[name] for name in outputs})
+
+
 IMPORTERS = [
-    Importer("FMPy", "fmpy", ("cs", "me"), ("2.0",), run_fmpy,
-             "simulate_fmu(output_interval=StepSize, relative_tolerance=RelTol, input=<_in.csv as read>); "
-             "Model Exchange with its CVODE"),
-    Importer("libcosim", "libcosimpy", ("cs",), ("2.0",), run_libcosim,
-             "fixed-step execution at StepSize (libcosimpy), inputs of _in.csv at t_k through an override "
+    Importer("FMPy", lambda: importlib.metadata.version("fmpy"), ("cs", "me"), ("2.0",), run_fmpy,
+             "FMPy (PyPI): simulate_fmu(output_interval=StepSize, relative_tolerance=RelTol, "
+             "input=<_in.csv as read>); Model Exchange with its CVODE"),
+    Importer("libcosim", lambda: importlib.metadata.version("libcosimpy"), ("cs",), ("2.0",), run_libcosim,
+             "libcosimpy (PyPI): fixed-step execution at StepSize, inputs of _in.csv at t_k through an override "
              "manipulator (their t_0 values as initial values), no tolerance passed (the FMU uses 1e-4)"),
-    Importer("Ecos", "ecospy", ("cs",), ("2.0",), run_ecos,
-             "EcosSimulation(step_size=StepSize), inputs of _in.csv set at t_k (their t_0 values in the "
-             "initialization parameter set), no tolerance passed (the FMU uses 1e-4)"),
+    Importer("Ecos", lambda: importlib.metadata.version("ecospy"), ("cs",), ("2.0",), run_ecos,
+             "ecospy (PyPI): EcosSimulation(step_size=StepSize), inputs of _in.csv set at t_k (their t_0 values "
+             "in the initialization parameter set), no tolerance passed (the FMU uses 1e-4)"),
 ]
+if shutil.which("fmi-sim"):  # crates.io; not installed by tests/run (its build takes 8-25 min here)
+    IMPORTERS.append(Importer(
+        "fmi-sim", fmi_sim_version, ("cs", "me"), ("2.0",), run_fmi_sim,
+        "fmi-sim (crates.io): fmi-sim --model M.fmu -i M_in.csv -o M_out.csv <co-simulation|model-exchange> "
+        "-s StartTime -f StopTime --output-interval StepSize --tolerance RelTol (its Model Exchange: "
+        "forward Euler at the output interval)"))
 
 
 def judge(out_csv: Path, ref_csv: Path, opt: dict) -> Optional[str]:
     """fmpy's cross-check rule: None (passed) or the reason it failed."""
     from fmpy.cross_check import validate_result
-    from fmpy.cross_check.validate_vendor_repo import read_csv
 
-    return validate_result(result=read_csv(str(out_csv)), reference=read_csv(str(ref_csv)),
+    return validate_result(result=read_csv(out_csv), reference=read_csv(ref_csv),
                            t_start=opt["StartTime"], t_stop=opt["StopTime"])
 
 
@@ -314,10 +345,8 @@ def write_verdict(result_dir: Path, problem: Optional[str]) -> None:
 
 def write_results(root: Path, importers=IMPORTERS, exports=EXPORTS) -> dict:
     """Runs every importer on the tree under root/fmus; returns {result dir: problem or None}."""
-    from fmpy.cross_check.validate_vendor_repo import read_csv
-    from fmpy.util import read_ref_opt_file
-
     import fmpy
+    from fmpy.util import read_ref_opt_file
 
     here = {fmpy.platform, fmpy.platform_tuple}  # the binaries this machine runs (FMI 2.0, 3.0 names)
     verdicts = {}
@@ -326,15 +355,15 @@ def write_results(root: Path, importers=IMPORTERS, exports=EXPORTS) -> dict:
             version, _, platform = path.parts[-6], path.parts[-5], path.parts[-4]
             if fmi_type not in importer.types or version not in importer.versions or platform not in here:
                 continue
-            result_dir = (root / "results" / version / fmi_type / platform / importer.name / importer.version
+            importer_version = importer.version()
+            result_dir = (root / "results" / version / fmi_type / platform / importer.name / importer_version
                           / TOOL / TOOL_VERSION / model)
             result_dir.mkdir(parents=True, exist_ok=True)
             opt = read_ref_opt_file(str(path / f"{model}_ref.opt"))
             ref_csv = path / f"{model}_ref.csv"
-            outputs = read_csv(str(ref_csv)).dtype.names[1:]
+            outputs = read_csv(ref_csv).dtype.names[1:]
             try:
-                samples = importer.run(path / f"{model}.fmu", model, fmi_type, opt,
-                                       read_csv(str(path / f"{model}_in.csv")), outputs)
+                samples = importer.run(path / f"{model}.fmu", model, fmi_type, opt, path / f"{model}_in.csv", outputs)
             except Exception as e:  # a failed simulation is a result too
                 problem = f"the simulation failed: {type(e).__name__}: {e}"
             else:
@@ -342,7 +371,7 @@ def write_results(root: Path, importers=IMPORTERS, exports=EXPORTS) -> dict:
                 problem = judge(result_dir / f"{model}_out.csv", ref_csv, opt)
             write_verdict(result_dir, problem)
             (result_dir / "ReadMe.txt").write_text(
-                f"{importer.name} {importer.version} ({importer.distribution} on PyPI): {importer.how}.\n"
+                f"{importer.name} {importer_version}, {importer.how}.\n"
                 f"Judged by fmpy.cross_check.validate_result against {ref_csv.name}.\n"
                 "Generated by: python examples/cross_check.py results DIR\n")
             verdicts[result_dir] = problem
@@ -364,7 +393,7 @@ def main(argv: list[str] | None = None) -> int:
     verdicts = write_results(args.dir)
     for path, problem in verdicts.items():
         print(f"{'passed' if problem is None else 'FAILED: ' + problem}  {path}")
-    return sum(problem is not None for problem in verdicts.values())
+    return 0  # a failed verdict is a result (written to its `failed` file), not an error of the command
 
 
 if __name__ == "__main__":

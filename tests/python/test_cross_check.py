@@ -74,11 +74,22 @@ def ref_of(entries, key):
     return read(path / f"{key[1]}_ref.csv")
 
 
-def test_fmpys_validator_finds_no_problem(repo):
+#: Importer results that fail fmpy's rule, and why (measured): fmi-sim's Model Exchange is
+#: forward Euler at the output interval (2 or 4 ms), which diverges on the fibres' stiffness.
+KNOWN_FAILURES = {("me", "fmi-sim"): 'More than 10% of the samples outside epsilon band for variable "phi"'}
+
+
+def expected_results(entries) -> set:
+    """(fmi type, importer, model) of every result the importers installed here produce."""
+    return {(fmi_type, importer.name, model) for (fmi_type, model) in entries
+            for importer in xc.IMPORTERS if fmi_type in importer.types}
+
+
+def test_fmpys_validator_finds_no_problem(repo, entries):
     done = command("-m", "fmpy.cross_check.validate_vendor_repo", str(repo))
     assert done.returncode == 0, done.stdout
     assert "0 problems found" in done.stdout
-    assert "Validated 5 FMUs and 11 results" in done.stdout
+    assert f"Validated 5 FMUs and {len(expected_results(entries))} results" in done.stdout
 
 
 def test_the_tree_holds_every_fmu_of_the_build_per_type(entries):
@@ -155,24 +166,28 @@ def test_controller_reference_is_its_law(entries):
 
 
 def test_every_importer_passed(repo, entries, report):
-    """All 11 results passed fmpy's rule; beyond the rule, each Co-Simulation
-    importer (the FMU's own solver at 1e-4) is within accuracy_bound(1e-4) =
-    5e-3 rad of the reference in phi.  The ME results (fmpy's CVODE) are reported."""
-    results = sorted((repo / "results").glob("2.0/*/*/*/*/*/*/*"))
-    verdicts = {tuple(r.parts[-8:]): sorted(p.name for p in r.iterdir()) for r in results}
-    assert len(verdicts) == 11, verdicts
-    importers = {(k[1], k[3]) for k in verdicts}
-    assert importers == {("cs", "FMPy"), ("me", "FMPy"), ("cs", "libcosim"), ("cs", "Ecos")}
-    for key, files in verdicts.items():
-        assert files == sorted(["passed", "ReadMe.txt", f"{key[-1]}_out.csv"]), (key, files)
-    for result in results:
-        fmi_type, importer, model = result.parts[-7], result.parts[-5], result.parts[-1]
+    """11 results (fmpy cs and me, libcosim, Ecos; 16 where fmi-sim is installed)
+    passed fmpy's rule, except the KNOWN_FAILURES, whose `failed` file gives the
+    rule's reason.  Beyond the rule, each Co-Simulation importer (the FMU's own
+    solver at 1e-4) is within accuracy_bound(1e-4) = 5e-3 rad of the reference
+    in phi.  The ME results (the importer's solver) are reported."""
+    results = {(r.parts[-7], r.parts[-5], r.parts[-1]): r for r in (repo / "results").glob("2.0/*/*/*/*/*/*/*")}
+    assert set(results) == expected_results(entries)
+    assert {("cs", "FMPy"), ("me", "FMPy"), ("cs", "libcosim"), ("cs", "Ecos")} <= {k[:2] for k in results}
+    for (fmi_type, importer, model), result in results.items():
+        files = sorted(p.name for p in result.iterdir())
+        failure = KNOWN_FAILURES.get((fmi_type, importer))
+        verdict = "failed" if failure else "passed"
+        assert files == sorted([verdict, "ReadMe.txt", f"{model}_out.csv"]), (importer, model, files)
+        if failure:
+            assert failure in (result / "failed").read_text()
+            continue
         out, ref = read(result / f"{model}_out.csv"), ref_of(entries, (fmi_type, model))
         name = ref.dtype.names[1]  # phi (x for the controller)
         np.testing.assert_allclose(out["time"], ref["time"], rtol=0, atol=1e-12)  # the masters' clocks
         d = float(np.max(np.abs(out[name] - ref[name])))
         report[f"cross-check {fmi_type} {importer} {model}: max |d{name}| from _ref.csv"] = d
-        if fmi_type == "cs":
+        if fmi_type == "cs":  # fmi-sim: 1.2e-3 rad, its input one step late (docs/cross-check.md)
             assert d < accuracy_bound(1e-4), (importer, model, d)
 
 
