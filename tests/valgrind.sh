@@ -5,15 +5,17 @@
 # normal run, one dlopen/dlclose of the built library) under valgrind
 # memcheck. Fails on any memcheck error or definite/indirect leak, except the
 # known defects listed (with their fix) in tests/valgrind.supp.
-# Skips (exit 0) when valgrind is not installed. Uses $CARGO_TARGET_DIR if set.
+# Fails when valgrind is not installed (tests/run installs it). Uses
+# $CARGO_TARGET_DIR if set.
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
 
 if ! command -v valgrind >/dev/null 2>&1; then
-    echo "valgrind not installed: memcheck run skipped"
-    exit 0
+    echo "tests/valgrind.sh: valgrind is not installed, the memcheck cannot run;" \
+        "install it (apt-get install valgrind; tests/run does this)" >&2
+    exit 1
 fi
 
 # The test binary (built by `cargo test --release` before; cheap if so).
@@ -34,6 +36,9 @@ valgrind --tool=memcheck --error-exitcode=97 --leak-check=full --keep-debuginfo=
     --errors-for-leak-kinds=definite,indirect --show-leak-kinds=definite,indirect \
     --log-file="$LOG" "$BIN" --exact valgrind_workload --test-threads=1 || status=$?
 grep -E "ERROR SUMMARY|definitely lost|indirectly lost|possibly lost|All heap blocks" "$LOG" || true
+if [ "$status" -eq 0 ] && ! grep -q "ERROR SUMMARY: 0 errors" "$LOG"; then
+    status=98 # valgrind exited 0 without a summary: it did not check the workload
+fi
 if [ "$status" -ne 0 ]; then
     cat "$LOG" >&2
     echo "tests/valgrind.sh: memcheck found problems (exit $status)" >&2
