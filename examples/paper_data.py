@@ -17,7 +17,8 @@ from collections.abc import Iterable, Sequence
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-import paper_cases as pc  # noqa: E402  (next to this file)
+import fmu_identity  # noqa: E402  (next to this file)
+import paper_cases as pc  # noqa: E402
 import sweep  # noqa: E402  (examples/sweep.py)
 
 SWEEPS_CSV = "sweeps.csv"
@@ -92,7 +93,7 @@ def ensure_sweeps(profile: pc.Profile, data_dir: Path, fmu: Path, workers: int |
             todo.append((plan, missing))
     if not todo:
         return 0
-    data_dir.mkdir(parents=True, exist_ok=True)
+    fmu_identity.record(data_dir, fmu)  # refuses to mix the runs of two FMUs
     client, cluster = sweep.open_client(None, workers)
     try:
         with open(path, "a", newline="", encoding="utf-8") as stream:
@@ -142,23 +143,12 @@ class Sweeps:
     def __init__(self, path: Path):
         with open(path, newline="", encoding="utf-8") as fh:
             self.rows = list(csv.DictReader(fh))
-
-    def points(
-        self, case: pc.Case, stop_time: float, tolerance: float = pc.TOLERANCE, freqs: Iterable[float] | None = None
-    ) -> list[Point]:
-        """Points of a case sorted by f (only ``freqs`` if given)."""
-        want = {name: float(v) for name, v in case.values.items()}
-        keep = None if freqs is None else {float(f) for f in freqs}
-        out = {}
+        # (tolerance, stop time, case values in CASE_NAMES order) -> {f: Point}; a later row wins
+        self._index: dict[tuple, dict[float, Point]] = {}
         for r in self.rows:
-            if float(r["tolerance"]) != tolerance or float(r["stop_time"]) != stop_time:
-                continue
-            if any(float(r[name]) != v for name, v in want.items()):
-                continue
+            key = (float(r["tolerance"]), float(r["stop_time"]), *(float(r[n]) for n in pc.CASE_NAMES))
             f = float(r["f"])
-            if keep is not None and f not in keep:
-                continue
-            out[f] = Point(
+            self._index.setdefault(key, {})[f] = Point(
                 f,
                 float(r["phi_min_deg"]),
                 float(r["phi_max_deg"]),
@@ -167,7 +157,15 @@ class Sweeps:
                 r["flipped"] == "true",
                 float(r["t_end"]),
             )
-        return [out[f] for f in sorted(out)]
+
+    def points(
+        self, case: pc.Case, stop_time: float, tolerance: float = pc.TOLERANCE, freqs: Iterable[float] | None = None
+    ) -> list[Point]:
+        """Points of a case sorted by f (only ``freqs`` if given)."""
+        key = (float(tolerance), float(stop_time), *(float(case.values[n]) for n in pc.CASE_NAMES))
+        found = self._index.get(key, {})
+        keep = None if freqs is None else {float(f) for f in freqs}
+        return [found[f] for f in sorted(found) if keep is None or f in keep]
 
 
 # ---------------------------------------------------------------------------
@@ -202,6 +200,7 @@ def ensure_histories(profile: pc.Profile, data_dir: Path, fmu: Path) -> int:
     todo = [h for h in pc.HISTORIES if not history_path(data_dir, h).exists()]
     if not todo:
         return 0
+    fmu_identity.record(data_dir, fmu)
     fmu_bytes, md = sweep.load_fmu(fmu)
     runner = sweep.FmuRunner(fmu_bytes, instance_name="paper-history")
     try:

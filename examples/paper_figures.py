@@ -23,6 +23,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+import fmu_identity  # noqa: E402
 import paper_cases as pc  # noqa: E402
 import paper_data as pd  # noqa: E402
 import sweep  # noqa: E402
@@ -245,7 +246,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         runs = pd.ensure_sweeps(profile, data_dir, args.fmu, args.workers, not args.no_progress)
         histories = pd.ensure_histories(profile, data_dir, args.fmu)
         refused = rejection(args.fmu, preload_not_representable(), profile)
-    except sweep.SweepError as exc:
+    except (sweep.SweepError, fmu_identity.IdentityError) as exc:
         print(f"{PROG}: error: {exc}", file=sys.stderr)
         return 1
     note = f"F_pre_paper = {pc.PRELOAD_NOT_REPRESENTABLE:g} N: " + (

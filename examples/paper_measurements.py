@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+import fmu_identity  # noqa: E402
 import paper_cases as pc  # noqa: E402
 import paper_data as pd  # noqa: E402
 import sweep  # noqa: E402
@@ -34,21 +35,24 @@ CROSSCHECK_TOLERANCES = (1e-4, 1e-8)
 class Fmu:
     """The FMU with one sweep.FmuRunner; runs with arbitrary values."""
 
-    def __init__(self, path: Path):
+    def __init__(self, path: Path, tolerance: float = pc.TOLERANCE):
+        self.tolerance = tolerance  # of the runs that do not give their own
         self.bytes, self.md = sweep.load_fmu(path)
         self.runner = sweep.FmuRunner(self.bytes, instance_name="paper-measure")
         self.starts = {v.name: v.start for v in self.md.modelVariables}
 
-    def start(self, values: dict, f: float = 5.0, stop_time: float = 10.0, tolerance: float = pc.TOLERANCE) -> None:
-        self.runner.start(f, pd.parameters(values, self.md), sweep.Settings(stop_time, pc.STEP, tolerance))
+    def start(self, values: dict, f: float = 5.0, stop_time: float = 10.0, tolerance: float | None = None) -> None:
+        tol = self.tolerance if tolerance is None else tolerance
+        self.runner.start(f, pd.parameters(values, self.md), sweep.Settings(stop_time, pc.STEP, tol))
 
     def read(self, names) -> dict:
         return dict(zip(names, self.runner.slave.getReal([self.runner.vrs[n] for n in names]), strict=True))
 
-    def history(self, values: dict, f: float, stop_time: float, tolerance: float = pc.TOLERANCE):
+    def history(self, values: dict, f: float, stop_time: float, tolerance: float | None = None):
         """(t, φ [rad]) at every communication point."""
+        tol = self.tolerance if tolerance is None else tolerance
         t, phi = pd.history(
-            self.runner, pd.parameters(values, self.md), f, sweep.Settings(stop_time, pc.STEP, tolerance), pc.STEP
+            self.runner, pd.parameters(values, self.md), f, sweep.Settings(stop_time, pc.STEP, tol), pc.STEP
         )
         return np.array(t), np.array(phi) / sweep.DEG_PER_RAD
 
@@ -196,6 +200,7 @@ def ensure(data_dir: Path, fmu_path: Path) -> int:
     missing = [k for k in MEASUREMENTS if k not in stored]
     if not missing:
         return 0
+    fmu_identity.record(data_dir, fmu_path)
     fmu = Fmu(fmu_path)
     try:
         for key in missing:

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import difflib
+import hashlib
 import math
 import sys
 from collections.abc import Callable, Iterable, Sequence
@@ -24,16 +25,20 @@ from dataclasses import dataclass
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+import fmu_identity  # noqa: E402
 import paper_cases as pc  # noqa: E402
 import paper_data as pd  # noqa: E402
 import paper_figures as pf  # noqa: E402
 import paper_measurements as pm  # noqa: E402
+import paper_spot as ps  # noqa: E402
 import sweep  # noqa: E402
 
 PROG = "verification_report.py"
 REPORT_DIR = pf.FULL_DIR
 REPORT = REPORT_DIR / "README.md"
 PROFILE = pc.PROFILES["full"]
+#: Where --check keeps a spot re-run it had to compute (not committed).
+SPOT_CACHE = pf.REPO_ROOT / "target" / "verification-spot.json"
 YES, PARTLY, NO, NOT_REPRESENTABLE = "yes", "partly", "no", "not representable"
 
 
@@ -57,7 +62,11 @@ class Data:
             raise SystemExit(
                 f"{PROG}: {case.label} (tol {tolerance:g}): {len(freqs) - len(pts)} of {len(freqs)} runs missing in the data; run without --check"
             )
+        self.read(case, pts, tolerance)
         return pts
+
+    def read(self, case: pc.Case, pts: list[pd.Point], tolerance: float) -> None:
+        """Hook: every list of points a claim reads (RecordingData)."""
 
     def low(self, case: pc.Case) -> list[pd.Point]:
         return self.points(case, PROFILE.low)
@@ -175,10 +184,16 @@ def c_natural_frequency(d: Data) -> Claim:
 
 
 def c_quasi_static(d: Data) -> Claim:
-    """Criterion: the FMU's static angle within 0.01° of 1.52°."""
+    """Criterion: the FMU's static angle within 0.01° of 1.52° (yes); else
+    the rigid-fibre angle x0/d within 0.01° of 1.52° and the FMU's static
+    angle within 0.001° of the independent root (partly: the paper quotes
+    the rigid-fibre value); else no."""
     s = d.m["static_angle"]
     low = d.low(pc.BASE)[0]
     ok = abs(s["fmu_deg"] - 1.52) < 0.01
+    rigid_value = abs(s["small_angle_deg"] - 1.52) < 0.01
+    agrees = abs(s["fmu_deg"] - s["reference_deg"]) < 1e-3
+    verdict = YES if ok else PARTLY if rigid_value and agrees else NO
     rigid = ", ".join(deg(a, 4) for a in s["rigid_deg"])
     return Claim(
         "4",
@@ -186,11 +201,21 @@ def c_quasi_static(d: Data) -> Claim:
         f"static angle for anchors shifted by 0.02 m: FMU {deg(s['fmu_deg'], 4)} (massless, overdamped run, settled: "
         f"change over the last second {s['fmu_change_last_second_deg']:.1e}°), scipy root of the static moment "
         f"{deg(s['reference_deg'], 4)}; sweep at {hz(low.f)} (10 masses): {deg(low.phi_min)} / {deg(low.phi_max)}",
-        YES if ok else PARTLY,
-        f"1.52° is the rigid-fibre value: x0/d = {deg(s['small_angle_deg'], 4)} (truncated to 1.52), and the angles at "
-        f"which the two fibres reach their free length are {rigid}. The elastic fibre must stretch to hold back the "
-        f"pendulum's weight as well, so the exact static angle is {100 * (s['fmu_deg'] / s['small_angle_deg'] - 1):.1f} % "
-        "larger. At 0.1 Hz the sweep adds a small dynamic part (one period in 10 s).",
+        verdict,
+        (
+            f"1.52° is the rigid-fibre value: x0/d = {deg(s['small_angle_deg'], 4)} (truncated to 1.52), and the angles "
+            f"at which the two fibres reach their free length are {rigid}. The elastic fibre must stretch to hold back "
+            "the pendulum's weight as well, so the exact static angle is "
+            f"{100 * (s['fmu_deg'] / s['small_angle_deg'] - 1):.1f} % larger. "
+            if rigid_value
+            else f"x0/d = {deg(s['small_angle_deg'], 4)} is not 1.52° either. "
+        )
+        + (
+            ""
+            if agrees
+            else f"The FMU's static angle differs from the independent root by {abs(s['fmu_deg'] - s['reference_deg']):.1e}°. "
+        )
+        + f"At {hz(low.f)} the sweep adds a small dynamic part.",
     )
 
 
@@ -221,12 +246,35 @@ def c_resonance(d: Data) -> Claim:
         f"steel wire: peak {deg(fine.amplitude)} at {hz(fine.f)} on the 0.1 Hz grid, {deg(five.amplitude)} at 5 Hz; "
         f"on the 1 Hz subgrid the peak is at {hz(coarse.f)}. Massless: {deg(m_fine.amplitude)} at {hz(m_fine.f)}",
         verdict,
-        "The resonance is a softening one: the fibre that carries the load is one-sided, and gravity and geometry "
-        "soften the moment at large angles, so a run from rest jumps to the large-amplitude branch below "
-        "f_natural. A grid of 1 Hz (or 0.5 Hz) has no point on that branch and shows the peak at 5 Hz, "
-        "which is what the paper reports." + branch_crosscheck(d, m_fine.f),
+        resonance_why(d, peaks) + branch_crosscheck(d, m_fine.f),
         "fig09_mass.png",
     )
+
+
+def resonance_why(d: Data, peaks: dict) -> str:
+    """Where the coarser subgrids put the peak of the steel-wire case."""
+    fine = peaks[(pc.BASE.label, 0.1)]
+    fn = d.m["calculated"][pc.PRELOAD_CASES[0].label]["f_natural"]
+    sub = {step: peaks[(pc.BASE.label, step)].f for step in (0.5, 1.0)}
+    text = (
+        f"On the 0.1 Hz grid the peak is at {hz(fine.f)}, "
+        + ("below" if fine.f < fn else "not below")
+        + f" f_natural = {fn:.2f} Hz"
+        + (
+            " (a softening resonance: the loaded fibre is one-sided and gravity and geometry soften the moment at "
+            "large angles, so a run from rest jumps to the large-amplitude branch below f_natural)"
+            if fine.f < fn
+            else ""
+        )
+        + "; the 0.5 Hz subgrid puts it at "
+        + hz(sub[0.5])
+        + ", the 1 Hz subgrid at "
+        + hz(sub[1.0])
+        + "."
+    )
+    if abs(sub[1.0] - 5.0) < 1e-9 and abs(fine.f - 5.0) > 0.15:
+        text += " A 1 Hz grid shows the peak at 5 Hz, which is what the paper reports."
+    return text
 
 
 def branch_crosscheck(d: Data, f: float) -> str:
@@ -235,9 +283,15 @@ def branch_crosscheck(d: Data, f: float) -> str:
     if not rows:
         return ""
     r = rows[0]
+    dphi = r["max_dphi_deg_tol0.0001"]
+    if dphi <= 0.01 * r["max_abs_phi_deg"]:
+        return (
+            f" The independent scipy model has the same branch: {r['max_abs_phi_deg']:.2f}° at {hz(f)} "
+            f"(massless), within {dphi:.1e}° of the FMU (cross-check table)."
+        )
     return (
-        f" The independent scipy model has the same branch: {r['max_abs_phi_deg']:.2f}° at {hz(f)} "
-        f"(massless), within {r['max_dphi_deg_tol0.0001']:.1e}° of the FMU (cross-check table)."
+        f" The independent scipy model differs from the FMU at {hz(f)} (massless) by {dphi:.2f}° (its max abs(φ) "
+        f"{r['max_abs_phi_deg']:.2f}°, cross-check table)."
     )
 
 
@@ -270,8 +324,8 @@ def c_preload_165(d: Data) -> Claim:
         "preload 165 N: the frequency of the extreme rises up to 7 Hz",
         f"peak {deg(p165.amplitude)} at {hz(p165.f)} (no preload: {hz(p0.f)}); f_natural = {fn:.2f} Hz",
         verdict,
-        f"The preload stiffens the fibres' restoring moment (both fibres taut): f_natural rises to {fn:.2f} Hz and the "
-        "softening resonance peaks below it.",
+        f"The preload stiffens the fibres' restoring moment (both fibres taut): f_natural is {fn:.2f} Hz"
+        + (" and the softening resonance peaks below it." if p165.f < fn else f"; the peak ({hz(p165.f)}) is not below it."),
         "fig04_preload.png",
     )
 
@@ -294,7 +348,12 @@ def c_preload_trend(d: Data) -> Claim:
         + "; largest |φ| of each: "
         + ", ".join("> 90° (flipped)" if info[k][0].flipped else deg(info[k][0].amplitude, 1) for k in labels),
         YES if falls and grows and lowest.f <= 3.3 else PARTLY if falls and grows else NO,
-        f"At 1033 N the largest non-flipped extreme is {deg(lowest.amplitude)} at {hz(lowest.f)}; below it the pendulum flips.",
+        f"At 1033 N the largest non-flipped extreme is {deg(lowest.amplitude)} at {hz(lowest.f)}"
+        + (
+            "; below it the pendulum flips."
+            if info[pc.PRELOAD_CASES[-1].label][2] and max(info[pc.PRELOAD_CASES[-1].label][2]) < lowest.f
+            else "."
+        ),
         "fig04_preload.png",
     )
 
@@ -354,7 +413,8 @@ def c_preload_1099(d: Data) -> Claim:
         "preload 1099 N: |φ| > 90° at every frequency 0.1–200 Hz",
         (
             f"refused: a static tension of {m['static_tension']:.0f} N exceeds k_v·l_eq = {m['k_v_l_eq']:.0f} N (each of the "
-            f"11 segments would be shortened by {m['segment_shortening'] * 1e3:.1f} mm, more than its "
+            f"{round(m['static_tension'] / pc.PRELOAD_NOT_REPRESENTABLE)} segments would be shortened by "
+            f"{m['segment_shortening'] * 1e3:.1f} mm, more than its "
             f"{m['segment_rest_length'] * 1e3:.1f} mm)"
             if m["message"]
             else "accepted by the FMU"
@@ -376,6 +436,23 @@ def amplitude_table(d: Data) -> list[str]:
     return rows
 
 
+def extreme_frequency(points: Sequence[pd.Point]) -> float:
+    """Where the extreme of a case starts: its lowest flipped frequency, or
+    the peak of its (non-flipped) runs."""
+    flips = flipped(points)
+    return min(flips) if flips else peak(points).f
+
+
+def amplitude_trend_text(d: Data) -> str:
+    """Whether the frequency of the extreme falls as x0 grows (table below)."""
+    freqs = [extreme_frequency(d.low(c)) for c in pc.AMPLITUDE_CASES]
+    falls = all(a >= b for a, b in zip(freqs, freqs[1:]))
+    listed = ", ".join(f"{c.values['x0']:g} m: {hz(f)}" for c, f in zip(pc.AMPLITUDE_CASES, freqs, strict=True))
+    if falls:
+        return f"Softening: the larger the swing, the lower the frequency where the extreme starts ({listed})."
+    return f"The frequency where the extreme starts does not fall steadily with x0 ({listed})."
+
+
 def c_amplitude_006(d: Data) -> Claim:
     """Criterion: the extreme of x0 = 0.06 m (its flipped runs, else its
     peak) starts within 0.15 Hz of 3.7 Hz."""
@@ -389,7 +466,7 @@ def c_amplitude_006(d: Data) -> Claim:
         "growing amplitude: the frequency of the extreme falls (x0 = 0.06 m: down to 3.7 Hz) and the extreme grows",
         f"x0 = 0.06 m: {where}; largest non-flipped {deg(ps.amplitude)} at {hz(ps.f)}",
         YES if abs(lowest - 3.7) <= 0.15 else PARTLY if lowest < 4.5 else NO,
-        "Softening: the larger the swing, the lower the frequency of the large-amplitude branch (table below).",
+        amplitude_trend_text(d),
         "fig06_amplitude.png",
     )
 
@@ -516,11 +593,13 @@ def c_mass_global(d: Data) -> Claim:
     """Criterion: the global peak of each case but the heaviest within
     0.15 Hz of 5 Hz (yes); at 5 Hz on a 1 Hz subgrid (partly)."""
     pts = mass_points(d)
-    texts, fine_ok, coarse_ok = [], True, True
+    texts, fine_ok, coarse_ok, off = [], True, True, []
     for c in pc.MASS_CASES[:-1]:
         p, q = peak(pts[c.label]), peak(on_grid(pts[c.label], 1.0))
         fine_ok &= abs(p.f - 5.0) <= 0.15
         coarse_ok &= abs(q.f - 5.0) < 1e-9
+        if abs(p.f - 5.0) > 0.15:
+            off.append((c.label, p.f, q.f))
         texts.append(f"{c.label}: {hz(p.f)} ({hz(q.f)} on the 1 Hz subgrid)")
     h = pts[pc.MASS_CASES[-1].label]
     texts.append(f"{pc.MASS_CASES[-1].label}: {hz(peak(h).f)}")
@@ -529,7 +608,16 @@ def c_mass_global(d: Data) -> Claim:
         "the global extreme is at 5 Hz for every fibre mass (for the heaviest only a local one)",
         "global peak of |φ| over 0.1–200 Hz: " + "; ".join(texts),
         YES if fine_ok else PARTLY if coarse_ok else NO,
-        "The softening jump below 5 Hz again (claim 5): on a 1 Hz grid the peaks are at 5 Hz.",
+        (
+            "Not within 0.15 Hz of 5 Hz on the 0.1 Hz grid: "
+            + "; ".join(
+                f"{k} ({hz(f)}; on the 1 Hz subgrid {hz(g)}{'' if abs(g - 5.0) < 1e-9 else ', not 5 Hz either'})"
+                for k, f, g in off
+            )
+            + "."
+            if off
+            else ""
+        ),
         "fig10_mass_full.png",
     )
 
@@ -559,19 +647,27 @@ def median(xs: Iterable[float]) -> float:
 
 def c_mass_heavier(d: Data) -> Claim:
     """Criterion: for the 177.83 g fibres the median |φ| above 170 Hz is
-    more than twice the median over 100-170 Hz."""
+    more than twice the median over 100-170 Hz, and every point above 170 Hz
+    exceeds that median (yes); the medians alone (partly); else no."""
     pts = mass_points(d)[pc.MASS_CASES[3].label]
     mid = median(p.amplitude for p in pts if 100.0 <= p.f <= 170.0)
     top = median(p.amplitude for p in pts if p.f > 170.0)
     shown = [p for p in pts if p.f >= 150.0]
+    low_top = [p for p in pts if p.f > 170.0 and p.amplitude <= mid]
+    grows = top > 2 * mid
     return Claim(
         "19",
         "heavier fibres (177.83 g): φ grows above 170 Hz",
         f"median |φ|max {deg(mid)} over 100–170 Hz, {deg(top)} above 170 Hz; at "
         + ", ".join(f"{hz(p.f)}: {deg(p.amplitude, 1)}" for p in shown),
-        YES if top > 2 * mid else NO,
-        "The values above 150 Hz scatter from point to point (the largest is "
-        f"{max(p.amplitude for p in shown) / min(p.amplitude for p in shown):.0f} times the smallest).",
+        YES if grows and not low_top else PARTLY if grows else NO,
+        (
+            "Above 170 Hz "
+            + ", ".join(f"{hz(p.f)} ({deg(p.amplitude, 1)})" for p in low_top)
+            + f" lie at or below the median over 100–170 Hz ({deg(mid)}): φ does not grow at every frequency there."
+            if low_top
+            else ""
+        ),
         "fig10_mass_full.png",
     )
 
@@ -613,17 +709,32 @@ def phase_rows(d: Data) -> tuple[list[str], list[pd.Point]]:
     return rows, peaks
 
 
+#: The phase window's grid step: "at 10 Hz" is a peak within one step of 10 Hz.
+PHASE_AT_10HZ = 0.25
+
+
 def c_phase(d: Data) -> Claim:
-    """Criterion: the largest |φ| in 9-11 Hz grows strictly with ψ."""
+    """Criterion: the largest |φ| in 9-11 Hz grows strictly with ψ and lies
+    within PHASE_AT_10HZ of 10 Hz for every ψ (yes); grows but elsewhere in
+    9-11 Hz (partly); else no."""
     _, peaks = phase_rows(d)
     grows = all(a.amplitude < b.amplitude for a, b in zip(peaks, peaks[1:]))
+    away = [(label, p.f) for label, p in zip(pc.PHASE_LABELS, peaks, strict=True) if abs(p.f - 10.0) > PHASE_AT_10HZ + 1e-9]
     return Claim(
         "21",
         "phase shift: the local extreme at 10 Hz grows with ψ",
         "largest |φ| in 9–11 Hz for ψ = 0, π/4, π/2, 3π/4, π: "
         + ", ".join(f"{deg(p.amplitude)} ({hz(p.f)})" for p in peaks),
-        YES if grows else NO,
-        "",
+        YES if grows and not away else PARTLY if grows else NO,
+        (
+            ("The largest value grows with ψ, but " if grows else "")
+            + "for ψ = "
+            + ", ".join(f"{label} at {hz(f)}" for label, f in away)
+            + f" it is more than {PHASE_AT_10HZ:g} Hz (one grid step) from 10 Hz."
+            if away
+            else ""
+        )
+        + ("" if grows else " The largest value does not grow strictly with ψ."),
         "fig12_phase.png",
     )
 
@@ -739,11 +850,12 @@ def spread_text(d: Data, key: str) -> str:
             wide.append(f"{hz(pts[0].f)} ({min(amps):.1f}–{max(amps):.1f}°, the two 1e-8 runs {agree})")
     if not wide:
         return "Where no run flips, the settings agree within 10 %."
+    differ = any(w.endswith("differ)") for w in wide)
     return (
         "The settings differ by more than 10 % at "
         + ", ".join(wide)
-        + ": there the extreme is decided by the numerics (not converged at the looser tolerances, "
-        "nor at 1e-8 where the two 1e-8 runs differ)."
+        + ": there the extreme is decided by the numerics (not converged at the looser tolerances"
+        + (", nor at 1e-8 where the two 1e-8 runs differ)." if differ else ").")
     )
 
 
@@ -823,7 +935,7 @@ def render(d: Data) -> str:
         f"0–{PROFILE.stop_time:g} s from rest, communication step {pc.STEP:g} s, tolerance {pc.TOLERANCE:g} (the "
         "paper's), automatic solver, 10 point masses per fibre of steel wire unless said otherwise; the extremes of "
         "φ are taken over every communication point; |φ| > 90° counts as flipped. Preloads are `F_pre_paper` (the "
-        "segment convention: static tension 11 × the quoted value, README). Grids: "
+        f"segment convention: static tension {int(pc.CASE_DEFAULTS['n_masses']) + 1} × the quoted value, README). Grids: "
         f"0.1–10 Hz: {grid_text(PROFILE.low)}; above 10 Hz: {grid_text(PROFILE.high)} "
         f"(mass family: {grid_text(PROFILE.mass_high)}); windows: "
         + "; ".join(f"{k} {grid_text(v)}" for k, v in PROFILE.windows.items())
@@ -831,6 +943,8 @@ def render(d: Data) -> str:
         + "; ".join(f"{k} {grid_text(v)}" for k, v in PROFILE.sensitivity.items())
         + "."
     )
+    w("")
+    w(provenance_text(d))
     w("")
     w(
         f"**Result:** {len(claims)} statements: {counts[YES]} reproduce (yes), {counts[PARTLY]} partly, {counts[NO]} "
@@ -930,6 +1044,182 @@ def render(d: Data) -> str:
 
 
 # ---------------------------------------------------------------------------
+# provenance: which FMU made the data, and the spot re-run with the current one
+
+
+class RecordingData(Data):
+    """Data that remembers the points each claim reads."""
+
+    def __init__(self, data_dir: Path):
+        super().__init__(data_dir)
+        self.log: list[tuple[pc.Case, list[pd.Point], float]] = []
+
+    def read(self, case: pc.Case, pts: list[pd.Point], tolerance: float) -> None:
+        self.log.append((case, pts, tolerance))
+
+
+def claim_points(d: RecordingData) -> dict[str, list[tuple[pc.Case, pd.Point]]]:
+    """Per claim: of the points it reads at the paper's tolerance and no
+    earlier claim picked, the non-flipped one of largest |φ| and the flipped
+    one of lowest frequency (if any), so that every claim has points of its
+    own.  Claims that read no sweep point (measurements only) map to []."""
+    out, taken = {}, set()
+    for fn in CLAIMS:
+        d.log = []
+        number = fn(d).number
+        read = [(c, p) for c, pts, tol in d.log if tol == pc.TOLERANCE for p in pts]
+        fresh = [cp for cp in read if _spot_key(*cp) not in taken]
+        steady = [cp for cp in fresh if not cp[1].flipped]
+        flips = [cp for cp in fresh if cp[1].flipped]
+        picks = []
+        if steady:
+            picks.append(max(steady, key=lambda cp: cp[1].amplitude))
+        if flips:
+            picks.append(min(flips, key=lambda cp: cp[1].f))
+        taken.update(_spot_key(*cp) for cp in picks)
+        out[number] = picks
+    return out
+
+
+def _spot_key(case: pc.Case, p: pd.Point) -> tuple:
+    return tuple(sorted(case.values.items())), p.f
+
+
+def marginal_points(d: Data, key: str) -> dict[float, float]:
+    """Frequencies of a sensitivity window where the settings disagree on
+    the flip or their max |φ| differ by more than 10 %, with the spread
+    [deg] of the non-flipped settings' max |φ| there (inf if fewer than two)."""
+    w = pc.WINDOW[key]
+    spec = PROFILE.sensitivity[key]
+    cols = [d.points(w.cases[0].with_(solver=s), spec, t) for s, t in pc.SENSITIVITY_SETTINGS]
+    out = {}
+    for pts in zip(*cols, strict=True):
+        flips = {p.flipped for p in pts}
+        amps = [p.amplitude for p in pts if not p.flipped]
+        if len(flips) > 1 or (amps and max(amps) > 1.1 * min(amps)):
+            out[pts[0].f] = max(amps) - min(amps) if len(amps) > 1 else math.inf
+    return out
+
+
+def spots(d: RecordingData) -> list[ps.Spot]:
+    """Every marginal-window point (at the window's fine-grid setting, the
+    automatic solver at 1e-4, which the claims' flip ranges are read from)
+    and the points of every claim (claim_points)."""
+    out = []
+    for key in PROFILE.sensitivity:
+        c = pc.WINDOW[key].cases[0]
+        fine = {p.f: p for p in d.window(key, c)}
+        for f, spread in marginal_points(d, key).items():
+            if f in fine:
+                out.append(ps.Spot(f"marginal {key}", c, fine[f], pc.TOLERANCE, spread))
+    for number, picks in claim_points(d).items():
+        for c, p in picks:
+            out.append(ps.Spot(f"claim {number}", c, p, pc.TOLERANCE))
+    return ps.unique(out)
+
+
+def provenance_text(d: Data) -> str:
+    """Which FMU made the data and, if another one, what the stored spot
+    re-run (``--spot``) with the FMU it names found."""
+    identity = fmu_identity.load(d.dir)
+    if identity is None:
+        made = (
+            "**Made by:** an FMU that the data do not identify (they predate `data/"
+            f"{fmu_identity.IDENTITY_JSON}`)."
+        )
+    else:
+        commit = identity.get("git_commit")
+        made = (
+            f"**Made by:** the FMU built from sources with SHA-256 `{identity['sources_sha256'][:16]}…` "
+            f"({', '.join(identity['source_paths'])}{f'; at commit {commit[:10]}' if commit else ''}), library "
+            f"SHA-256 `{identity['binary_sha256'][:16]}…` (`data/{fmu_identity.IDENTITY_JSON}`)."
+        )
+    made += (
+        " `--check` compares it with the current tree and FMU; where they differ it re-runs every marginal-window "
+        "point and points of every claim with the current FMU (`examples/paper_spot.py`) and fails unless they "
+        "reproduce the data within the numerics' sensitivity."
+    )
+    spot = ps.load_result(d.dir)
+    if spot is None:
+        return made
+    bad = [o for o in spot["outcomes"] if not o["ok"]]
+    fmu = spot["fmu"]
+    text = (
+        f" Spot re-run (`--spot`) with the FMU of sources `{fmu['sources_sha256'][:16]}…` (library "
+        f"`{fmu['binary_sha256'][:16]}…`): {len(spot['outcomes']) - len(bad)} of {len(spot['outcomes'])} points and "
+        "measurements reproduce"
+    )
+    if not bad:
+        return made + text + "."
+    return made + text + "; these do not: " + "; ".join(o["line"].removeprefix("FAIL ") for o in bad) + "."
+
+
+def data_sha256(data_dir: Path) -> str:
+    """SHA-256 of the data files (the identity and the spot result left out)."""
+    h = hashlib.sha256()
+    for f in sorted(data_dir.glob("*")):
+        if f.is_file() and f.name not in (fmu_identity.IDENTITY_JSON, ps.RESULT_JSON):
+            h.update(f.name.encode() + b"\0" + f.read_bytes())
+    return h.hexdigest()
+
+
+def spot_rerun(data_dir: Path, fmu: Path) -> dict:
+    """Run the spot re-run with ``fmu``; the result as stored by ``--spot``."""
+    outcomes: list = ps.rerun(spots(RecordingData(data_dir)), fmu, PROFILE.stop_time)
+    outcomes += ps.rerun_measurements(pm.load(data_dir), fmu, pm)
+    return {
+        "fmu": fmu_identity.identity(fmu),
+        "data_sha256": data_sha256(data_dir),
+        "outcomes": [{"ok": o.ok, "line": o.line()} for o in outcomes],
+    }
+
+
+def check_provenance(data_dir: Path, fmu: Path, cache: Path) -> int:
+    """0 if the data were made by ``fmu`` built from this tree, or if the
+    spot re-run with ``fmu`` reproduces them; else 1.  The spot result is
+    taken from ``data_dir`` (``--spot``) or ``cache`` when it was made with
+    the same FMU on the same data, else computed (and cached)."""
+    if not fmu.is_file():
+        print(
+            f"{PROG}: {fmu} is missing: build it (cargo run --release -p fmu-build) so that --check can tell "
+            "whether the data are the current FMU's",
+            file=sys.stderr,
+        )
+        return 1
+    recorded = fmu_identity.load(data_dir)
+    current = fmu_identity.identity(fmu)
+    diff = ["identity"] if recorded is None else fmu_identity.differences(recorded, current)
+    if not diff:
+        print(f"{PROG}: the data were made by the current FMU ({fmu})", file=sys.stderr)
+        return 0
+    print(f"{PROG}: the data were made by another FMU ({', '.join(diff)} differ): spot re-run with {fmu}", file=sys.stderr)
+    data_hash = data_sha256(data_dir)
+    result = None
+    for where in (data_dir, cache.parent):
+        stored = ps.load_result(where, cache.name if where == cache.parent else ps.RESULT_JSON)
+        if stored and not fmu_identity.differences(stored["fmu"], current) and stored["data_sha256"] == data_hash:
+            print(f"{PROG}: (the spot re-run with this FMU on these data, stored in {where})", file=sys.stderr)
+            result = stored
+            break
+    if result is None:
+        result = spot_rerun(data_dir, fmu)
+        ps.store_result(result, cache.parent, cache.name)
+    for o in result["outcomes"]:
+        print("  " + o["line"], file=sys.stderr)
+    bad = [o for o in result["outcomes"] if not o["ok"]]
+    if bad:
+        print(
+            f"{PROG}: {len(bad)} of {len(result['outcomes'])} spot points differ from the committed data beyond the "
+            "numerics' sensitivity: regenerate the data (delete "
+            f"{data_dir}/*, then python examples/verification_report.py)",
+            file=sys.stderr,
+        )
+        return 1
+    print(f"{PROG}: all {len(result['outcomes'])} spot points reproduce the committed data", file=sys.stderr)
+    return 0
+
+
+# ---------------------------------------------------------------------------
 # main
 
 
@@ -941,8 +1231,23 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--fmu", type=Path, default=sweep.DEFAULT_FMU, help="the packaged FMU (default: %(default)s)")
     p.add_argument("--workers", type=int, default=None, help="LocalCluster worker processes")
     p.add_argument("--no-progress", action="store_true")
+    p.add_argument(
+        "--no-spot", action="store_true", help="with --check: compare the Markdown only, not the data's FMU"
+    )
+    p.add_argument(
+        "--spot",
+        action="store_true",
+        help="re-run the spot points with --fmu, store the outcome in the data (shown in the report), compute nothing else",
+    )
     args = p.parse_args(argv)
     data_dir, fig_dir = pf.default_dirs("full")
+    if args.spot:
+        result = spot_rerun(data_dir, args.fmu)
+        ps.store_result(result, data_dir)
+        REPORT.write_text(render(Data(data_dir)), encoding="utf-8")
+        bad = sum(not o["ok"] for o in result["outcomes"])
+        print(f"{PROG}: spot re-run: {bad} of {len(result['outcomes'])} differ; wrote {REPORT}", file=sys.stderr)
+        return 0
     if args.check:
         text = render(Data(data_dir))
         old = REPORT.read_text(encoding="utf-8") if REPORT.exists() else ""
@@ -952,8 +1257,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             print(f"{PROG}: {REPORT} differs from the report generated from {data_dir}", file=sys.stderr)
             return 1
         print(f"{PROG}: {REPORT} is up to date", file=sys.stderr)
-        return 0
-    pf.main(
+        return 0 if args.no_spot else check_provenance(data_dir, args.fmu, SPOT_CACHE)
+    status = pf.main(
         [
             "--fmu",
             str(args.fmu),
@@ -961,7 +1266,13 @@ def main(argv: Sequence[str] | None = None) -> int:
             *(["--no-progress"] if args.no_progress else []),
         ]
     )
-    pm.ensure(data_dir, args.fmu)
+    if status:
+        return status
+    try:
+        pm.ensure(data_dir, args.fmu)
+    except fmu_identity.IdentityError as exc:
+        print(f"{PROG}: error: {exc}", file=sys.stderr)
+        return 1
     REPORT.write_text(render(Data(data_dir)), encoding="utf-8")
     print(f"{PROG}: wrote {REPORT}", file=sys.stderr)
     return 0
