@@ -14,7 +14,10 @@ Fibre i pulls D towards its anchor with the force of eq. 2,
     F_i = [k_v (l_i - l_v0) + b_v dl_i/dt] * H(l_i - l_v0),
 
 (H of the elongation only: a taut fibre's damping may make F_i negative), with
-l_v0 = l_eq - F_pre / k_v and l_eq = sqrt(a^2 + d^2).
+l_v0 = l_eq - F_pre / k_v and l_eq = sqrt(a^2 + d^2).  With ``clamp_force``
+(the FMU's parameter of that name: a fibre cannot push) the force is
+max(F_i, 0) instead: zero where the damping term would make it negative.
+That is continuous (a kink where F_i crosses 0), so it needs no event.
 
 The generalized force of fibre i on phi is F_i (unit vector D->anchor) . dD/dphi:
 
@@ -64,6 +67,7 @@ class Params:
     k_v: float = 8.264e3  # fibre stiffness [N/m]
     b_v: float = 5e-4 * 8.264e3  # fibre damping [N s/m] (= 4.132)
     F_pre: float = 0.0  # preload [N]
+    clamp_force: bool = False  # F_i = max(eq. 2, 0): a fibre only pulls
     x0: float = 0.02  # excitation amplitude [m]
     f: float = 5.0  # excitation frequency [Hz]
     psi: float = 0.0  # phase shift of anchor C [rad] (FMU input)
@@ -138,9 +142,15 @@ def fibre_forces(t: float, phi: float, omega: float, p: Params, x_in: Optional[f
     l1, l2, dl1, dl2, _, _ = fibre_state(t, phi, omega, p, x_in)
     if taut is None:
         taut = (l1 > p.l_v0, l2 > p.l_v0)
-    F1 = (p.k_v * (l1 - p.l_v0) + p.b_v * dl1) if taut[0] else 0.0
-    F2 = (p.k_v * (l2 - p.l_v0) + p.b_v * dl2) if taut[1] else 0.0
-    return F1, F2
+    return _eq2(l1, dl1, taut[0], p), _eq2(l2, dl2, taut[1], p)
+
+
+def _eq2(length: float, rate: float, taut: bool, p: Params) -> float:
+    """Eq. 2 of one fibre (clamped at 0 with p.clamp_force)."""
+    if not taut:
+        return 0.0
+    force = p.k_v * (length - p.l_v0) + p.b_v * rate
+    return max(force, 0.0) if p.clamp_force else force
 
 
 def rhs(t: float, y, p: Params, x_in: Optional[float] = None,
@@ -150,8 +160,7 @@ def rhs(t: float, y, p: Params, x_in: Optional[float] = None,
     l1, l2, dl1, dl2, r1, r2 = fibre_state(t, phi, omega, p, x_in)
     if taut is None:
         taut = (l1 > p.l_v0, l2 > p.l_v0)
-    F1 = (p.k_v * (l1 - p.l_v0) + p.b_v * dl1) if taut[0] else 0.0
-    F2 = (p.k_v * (l2 - p.l_v0) + p.b_v * dl2) if taut[1] else 0.0
+    F1, F2 = _eq2(l1, dl1, taut[0], p), _eq2(l2, dl2, taut[1], p)
     torque = F1 * r1 + F2 * r2 + p.m * p.g * 0.5 * p.l * math.sin(phi)
     return [omega, torque / p.I_A]
 

@@ -22,7 +22,8 @@ n + 1 tension-only spring-dampers with
 
 so that the chain has the stiffness, damping and free length of one fibre of
 the massless model (eqs. 1-4 of the paper, which is n = 0 here).  H(0) = 0 and
-a taut segment's damping may make T negative (the FMU's clamp_force = false).
+a taut segment's damping may make T negative (the FMU's clamp_force = false);
+with ``clamp_force`` T = max(T, 0) (a segment only pulls).
 Gravity -g acts on the point masses.  The pendulum obeys
 
     I_A phi'' = sum_fibres (D_y F_x - D_x F_y) + m g (l/2) sin phi,
@@ -70,6 +71,7 @@ class Params:
     m_v: float = 0.017783  # mass of one fibre [kg]
     n_masses: int = 10  # point masses per fibre (0: massless fibres)
     F_pre: float = 0.0  # static tension at the upright equilibrium [N]
+    clamp_force: bool = False  # T = max(T, 0): a segment only pulls
     x0: float = 0.02  # excitation amplitude [m]
     f: float = 5.0  # excitation frequency [Hz]
     psi: float = 0.0  # phase of anchor C against B [rad] (FMU input)
@@ -119,6 +121,7 @@ class Params:
         names = "l a d I_A m g k_v b_v m_v F_pre x0 f phi_start omega_start".split()
         values: dict[str, Any] = {name: getattr(self, name) for name in names}
         values["n_masses"] = self.n_masses
+        values["clamp_force"] = self.clamp_force
         return values
 
 
@@ -232,6 +235,8 @@ class PointMassModel:
         rate = np.einsum("fsk,fsk->fs", unit, chain.vel[:, 1:] - chain.vel[:, :-1])
         taut = length > p.L0
         tension = np.where(taut, p.k_s * (length - p.L0) + p.b_s * rate, 0.0)
+        if p.clamp_force:
+            tension = np.maximum(tension, 0.0)
         return Segments(length, unit, tension)
 
     # ------------------------------------------------------------ dynamics
