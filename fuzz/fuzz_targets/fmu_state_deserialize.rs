@@ -1,39 +1,29 @@
-//! Placeholder for the FMU-state deserializer, which does not exist yet
-//! (canSerializeFMUstate = false): today fmi2DeSerializeFMUstate must refuse
-//! every byte string with fmi2Error and a message, and never read past
-//! `size`. When serialization lands, this becomes the real target: every
-//! byte string must be either refused with fmi2Error and a message (bad
-//! version, truncated, inconsistent sizes, NaN/out-of-range values) or give
-//! a state that fmi2SetFMUstate accepts and that steps without NaN; and
-//! fmi2SerializeFMUstate of that state must give the same bytes back. Seed
-//! the corpus with serialized states of the default experiment then.
-#![no_main]
+//! The FMU-state deserializer (fmi2DeSerializeFMUstate) on valid states and
+//! structural mutations of them: truncation, a corrupted body behind a valid
+//! header (with a matching checksum), another GUID, n_masses or format
+//! version, bit flips, and libFuzzer's raw bytes. Every input must give
+//! fmi2Error with a message and no state, or a state whose serialization is
+//! the bytes given and which restores and steps; a valid state must
+//! round-trip. The decoder and oracle are tests/abuse_support/state_bytes.rs,
+//! shared with the deterministic test tests/fmu_state_mutations.rs.
+//!
+//! Built with `--cfg fuzzing` (cargo fuzz) it is a libFuzzer target; without
+//! it (stable `cargo check`/`cargo run`) a `main` runs the checks on a few
+//! fixed inputs, so that the target type-checks and runs without nightly.
+#![cfg_attr(fuzzing, no_main)]
 
-use fibre_pendulum::fmi2::exports::*;
-use fibre_pendulum::fmi2::types::*;
-use fibre_pendulum::model_description::GUID;
-use libfuzzer_sys::fuzz_target;
-use std::ffi::CString;
-use std::ptr::{null, null_mut};
+#[path = "../../tests/abuse_support/state_bytes.rs"]
+mod state_bytes;
 
-fuzz_target!(|data: &[u8]| {
-    let (name, guid) = (CString::new("fuzz").unwrap(), CString::new(GUID).unwrap());
-    let cb = CallbackFunctions {
-        logger: None,
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: null_mut(),
-    };
-    // SAFETY: valid C strings and callbacks; the instance is freed below.
-    unsafe {
-        let c =
-            fmi2Instantiate(name.as_ptr(), FMI2_CO_SIMULATION, guid.as_ptr(), null(), &cb, 0, 0);
-        assert!(!c.is_null());
-        let mut state: Fmi2FmuState = null_mut();
-        let status = fmi2DeSerializeFMUstate(c, data.as_ptr().cast(), data.len(), &mut state);
-        assert_eq!(status, 3, "not supported yet: fmi2Error");
-        assert!(state.is_null());
-        fmi2FreeInstance(c);
+#[cfg(fuzzing)]
+libfuzzer_sys::fuzz_target!(|data: &[u8]| state_bytes::check(data));
+
+#[cfg(not(fuzzing))]
+fn main() {
+    for m in 0..=state_bytes::MUTATIONS.len() as u8 {
+        for kind in 0..4 {
+            state_bytes::check(&[kind, 3, m, 17, 4, 200, 9]);
+        }
     }
-});
+    println!("fmu_state_deserialize: fixed inputs passed (libFuzzer: fuzz/run.sh 60 fmu_state_deserialize)");
+}

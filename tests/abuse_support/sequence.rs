@@ -150,6 +150,11 @@ struct Slot {
     logged: bool,
     interface: Interface,
     expected: ModelState,
+    /// FMU states taken from (or deserialized for) this instance, with the
+    /// model state each restores.
+    states: Vec<(Fmi2FmuState, ModelState)>,
+    /// What a successful fmi2SetFMUstate of the current call restores.
+    restores: Option<ModelState>,
 }
 
 impl Slot {
@@ -164,6 +169,16 @@ impl Slot {
 
     fn message_count(&self) -> usize {
         self.log.0.lock().unwrap().len()
+    }
+
+    /// Frees the held FMU states, then the instance.
+    fn free(self) {
+        for (mut state, _) in self.states {
+            // SAFETY: a live state of the live instance, freed once.
+            assert_eq!(unsafe { fmi2FreeFMUstate(self.c, &mut state) }, OK);
+        }
+        // SAFETY: live instance, freed once.
+        unsafe { fmi2FreeInstance(self.c) };
     }
 
     /// The FMU's time when it has one (stepComplete), else 0.
@@ -188,8 +203,7 @@ pub fn run(data: &[u8]) -> Stats {
         step(&mut input, &mut slots, &mut stats);
     }
     for slot in slots {
-        // SAFETY: live instance, freed once.
-        unsafe { fmi2FreeInstance(slot.c) };
+        slot.free();
     }
     stats
 }
@@ -204,9 +218,7 @@ fn step(input: &mut Input, slots: &mut Vec<Slot>, stats: &mut Stats) {
     }
     let index = input.byte() as usize % slots.len();
     if op == 1 {
-        let slot = slots.swap_remove(index);
-        // SAFETY: live instance, freed once.
-        unsafe { fmi2FreeInstance(slot.c) };
+        slots.swap_remove(index).free();
         return;
     }
     if op == 2 {
@@ -272,11 +284,17 @@ fn instantiate(input: &mut Input, slots: &mut Vec<Slot>, stats: &mut Stats) {
         Interface::CoSimulation
     };
     let expected = ModelState::Instantiated;
-    slots.push(Slot { c, log, logged: with_logger, interface, expected });
+    slots.push(Slot {
+        c,
+        log,
+        logged: with_logger,
+        interface,
+        expected,
+        states: Vec::new(),
+        restores: None,
+    });
     if slots.len() > 4 {
-        let slot = slots.remove(0);
-        // SAFETY: live instance, freed once.
-        unsafe { fmi2FreeInstance(slot.c) };
+        slots.remove(0).free();
     }
 }
 
@@ -295,7 +313,7 @@ fn value_references(input: &mut Input, n: usize) -> Vec<u32> {
 
 /// Makes one random call on `slot`; also whether it passed a NULL array with
 /// a positive length (which must be refused).
-fn call(input: &mut Input, slot: &Slot, op: u8) -> (Call, Fmi2Status, bool) {
+fn call(input: &mut Input, slot: &mut Slot, op: u8) -> (Call, Fmi2Status, bool) {
     let c = slot.c;
     let nvr = input.pick(&[0usize, 1, 1, 2, 3, 4]);
     let refs = value_references(input, nvr);
@@ -340,6 +358,7 @@ fn call(input: &mut Input, slot: &Slot, op: u8) -> (Call, Fmi2Status, bool) {
                 (Call::DoStep, fmi2DoStep(c, t, h, input.pick(&[0, 1])))
             }
             14 => status_call(input, c),
+            _ if input.bool() => state_call(input, slot),
             _ => unsupported(input, c),
         }
     };
@@ -447,37 +466,152 @@ unsafe fn status_call(input: &mut Input, c: Fmi2Component) -> (Call, Fmi2Status)
     }
 }
 
-/// One of the functions of the capabilities the FMU does not provide (and
+/// The FMU-state functions on real states: fmi2GetFMUstate adds one to the
+/// slot, fmi2SetFMUstate restores a held one (or NULL), fmi2FreeFMUstate
+/// frees one (or NULL), fmi2SerializeFMUstate writes a held one into a buffer
+/// of the right size or a short one, and fmi2DeSerializeFMUstate reads the
+/// bytes of a held state either intact (a state whose bytes are the same) or
+/// broken (truncated, one byte changed, all zeros, empty: refused with
+/// fmi2Error).
+fn state_call(input: &mut Input, slot: &mut Slot) -> (Call, Fmi2Status) {
+    const MAX_HELD: usize = 4;
+    let c = slot.c;
+    let held = match slot.states.len() {
+        0 => None,
+        n if input.byte() % 8 != 0 => Some(input.byte() as usize % n),
+        _ => None,
+    };
+    let state = held.map_or(null_mut(), |i| slot.states[i].0);
+    slot.restores = held.map(|i| slot.states[i].1);
+    // SAFETY: `c` is live; `state` is NULL or a live state of `c`; every
+    // buffer is a local of the length passed.
+    unsafe {
+        match input.byte() % 6 {
+            0 => {
+                let mut new: Fmi2FmuState = null_mut();
+                let status = fmi2GetFMUstate(c, &mut new);
+                if status == OK {
+                    assert!(!new.is_null(), "fmi2GetFMUstate: OK without a state");
+                    let expected = slot.expected;
+                    hold(slot, new, expected, MAX_HELD);
+                }
+                (Call::GetFmuState, status)
+            }
+            1 => (Call::SetFmuState, fmi2SetFMUstate(c, state)),
+            2 => {
+                let mut s = state;
+                let status = fmi2FreeFMUstate(c, &mut s);
+                if let (OK, Some(i)) = (status, held) {
+                    assert!(s.is_null(), "fmi2FreeFMUstate: the pointer is set to NULL");
+                    slot.states.swap_remove(i);
+                }
+                (Call::FreeFmuState, status)
+            }
+            3 => {
+                let mut size = 0usize;
+                let status = fmi2SerializedFMUstateSize(c, state, &mut size);
+                if status == OK {
+                    assert!(size > 16, "a serialized state has a header: {size} bytes");
+                }
+                (Call::SerializedFmuStateSize, status)
+            }
+            4 => {
+                let want = serialized(c, state).map_or(8, |b| b.len());
+                let len = input.pick(&[want, want, want - 1, 0]);
+                let mut buffer = vec![0 as Fmi2Byte; len];
+                let status = fmi2SerializeFMUstate(c, state, buffer.as_mut_ptr(), len);
+                if !state.is_null() {
+                    assert_eq!(
+                        status == OK,
+                        len == want,
+                        "serialized exactly into {len} of {want} bytes"
+                    );
+                }
+                (Call::SerializeFmuState, status)
+            }
+            _ => {
+                let source = held
+                    .and_then(|i| serialized(c, slot.states[i].0).map(|b| (b, slot.states[i].1)));
+                let (mut bytes, restores) = source.unwrap_or((Vec::new(), slot.expected));
+                let intact = !bytes.is_empty() && input.byte() % 2 == 0;
+                if !intact {
+                    match input.byte() % 4 {
+                        0 => bytes.truncate(input.byte() as usize % bytes.len().max(1)),
+                        1 if !bytes.is_empty() => {
+                            let at =
+                                (input.byte() as usize * 131 + input.byte() as usize) % bytes.len();
+                            bytes[at] ^= 1 << (input.byte() % 8);
+                        }
+                        2 => bytes.iter_mut().for_each(|b| *b = 0),
+                        _ => bytes.clear(),
+                    }
+                }
+                let mut new: Fmi2FmuState = null_mut();
+                let status =
+                    fmi2DeSerializeFMUstate(c, bytes.as_ptr().cast(), bytes.len(), &mut new);
+                if intact {
+                    assert_eq!(status, OK, "fmi2DeSerializeFMUstate refused a state's own bytes");
+                    assert_eq!(
+                        serialized(c, new),
+                        Some(bytes),
+                        "the state read back has other bytes"
+                    );
+                    hold(slot, new, restores, MAX_HELD);
+                } else {
+                    assert_eq!(status, ERROR, "broken bytes ({} of them) accepted", bytes.len());
+                    assert!(new.is_null(), "a refused state is not handed out");
+                }
+                (Call::DeSerializeFmuState, status)
+            }
+        }
+    }
+}
+
+/// Keeps `state` (restoring `restores`), freeing the oldest beyond `max`.
+fn hold(slot: &mut Slot, state: Fmi2FmuState, restores: ModelState, max: usize) {
+    slot.states.push((state, restores));
+    if slot.states.len() > max {
+        let (mut old, _) = slot.states.remove(0);
+        // SAFETY: a live state of the live instance, freed once.
+        assert_eq!(unsafe { fmi2FreeFMUstate(slot.c, &mut old) }, OK);
+    }
+}
+
+/// The bytes of a live state of `c` (None for NULL).
+fn serialized(c: Fmi2Component, state: Fmi2FmuState) -> Option<Vec<u8>> {
+    if state.is_null() {
+        return None;
+    }
+    let mut size = 0usize;
+    // SAFETY: `c` is live, `state` a live state of it; the buffer has `size` bytes.
+    unsafe {
+        assert_eq!(fmi2SerializedFMUstateSize(c, state, &mut size), OK);
+        let mut bytes = vec![0 as Fmi2Byte; size];
+        assert_eq!(fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr(), size), OK);
+        Some(bytes.into_iter().map(|b| b as u8).collect())
+    }
+}
+
+/// The functions of capabilities the FMU does not provide (and
 /// fmi2CancelStep), with random pointers.
 ///
 /// # Safety
 /// `c` is live.
 unsafe fn unsupported(input: &mut Input, c: Fmi2Component) -> (Call, Fmi2Status) {
-    let mut state: Fmi2FmuState = null_mut();
-    let (mut size, mut bytes, mut out) = (0usize, [0 as Fmi2Byte; 64], 0.0);
-    let n = input.pick(&[0usize, 1, 64]);
+    let mut out = 0.0;
     let (vr, order, value) = (0u32, 1, 0.0);
     // SAFETY: `c` is live; every pointer points to a local of the right size.
     unsafe {
-        match input.byte() % 10 {
-            0 => (Call::GetFmuState, fmi2GetFMUstate(c, &mut state)),
-            1 => (Call::SetFmuState, fmi2SetFMUstate(c, state)),
-            2 => (Call::FreeFmuState, fmi2FreeFMUstate(c, &mut state)),
-            3 => (Call::SerializedFmuStateSize, fmi2SerializedFMUstateSize(c, state, &mut size)),
-            4 => (Call::SerializeFmuState, fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr(), n)),
-            5 => (
-                Call::DeSerializeFmuState,
-                fmi2DeSerializeFMUstate(c, bytes.as_ptr(), n, &mut state),
-            ),
-            6 => (
+        match input.byte() % 4 {
+            0 => (
                 Call::GetDirectionalDerivative,
                 fmi2GetDirectionalDerivative(c, &vr, 1, &vr, 1, &value, &mut out),
             ),
-            7 => (
+            1 => (
                 Call::SetRealInputDerivatives,
                 fmi2SetRealInputDerivatives(c, &vr, 1, &order, &value),
             ),
-            8 => (
+            2 => (
                 Call::GetRealOutputDerivatives,
                 fmi2GetRealOutputDerivatives(c, &vr, 1, &order, &mut out),
             ),
@@ -524,6 +658,7 @@ fn check(slot: &mut Slot, call: Call, status: Fmi2Status, before: usize, stats: 
         (Call::DoStep, DISCARD) => ModelState::StepFailed,
         (Call::Terminate, OK) => ModelState::Terminated,
         (Call::Reset, OK) => ModelState::Instantiated,
+        (Call::SetFmuState, OK) => slot.restores.expect("fmi2SetFMUstate of a held state"),
         _ => slot.expected,
     };
     assert_eq!(slot.state(), slot.expected, "after {} -> {status}", call.name());
