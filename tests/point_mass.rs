@@ -4,45 +4,24 @@
 
 mod common;
 use common::{Slave, OK};
+mod paper_runs;
 use fibre_pendulum::physics::excitation::Excitation;
 use fibre_pendulum::physics::parameters::Parameters;
 use fibre_pendulum::simulation::{Method, Simulation};
-
-/// Largest φ over the first 2 s at 5 Hz, x0 = 0.02 m (the first resonant
-/// build-up peaks at ~1.14 s), sampled every 1 ms, at tol 1e-6.
-fn max_phi(n_masses: usize, m_v: f64) -> f64 {
-    let p = Parameters { n_masses, m_v, ..Parameters::default() };
-    let mut sim = Simulation::new(
-        &p,
-        Excitation { x0: p.x0, f: p.f, ..Default::default() },
-        1e-6,
-        0.0,
-        Method::Automatic,
-    );
-    let pend = 4 * n_masses;
-    (1..=2000)
-        .map(|i| {
-            sim.advance(i as f64 * 1e-3).unwrap();
-            sim.state()[pend]
-        })
-        .fold(f64::MIN, f64::max)
-}
+use paper_runs::max_phi_2s as max_phi;
 
 #[test]
-fn lighter_fibres_swing_higher_and_the_lightest_match_massless_fibres() {
-    // Paper: carbon fibres give "(almost) the same" results as massless
-    // fibres, and "the lower the mass of the fibres the higher the extreme
-    // values of the pendulum angle" at 5 Hz.
+fn lighter_fibres_swing_higher_than_heavier_ones_and_massless_highest() {
+    // Paper: "the lower the mass of the fibres the higher the extreme values
+    // of the pendulum angle" at 5 Hz (its "(almost) the same" of carbon and
+    // massless fibres has no number to test; the FMU's own 0.18 % is pinned in
+    // tests/regression_point_mass.rs).
     let massless = max_phi(0, 0.0);
     let by_mass: Vec<f64> = [0.003846, 0.017783, 0.17783, 1.269].map(|m| max_phi(10, m)).to_vec();
     assert!(
         by_mass.windows(2).all(|w| w[0] > w[1]) && massless > by_mass[0],
         "massless {massless}, by mass {by_mass:?}"
     );
-    // Carbon: 3.8 g against a 9.9 kg pendulum; measured 0.18 % below the
-    // massless peak (0.3555 vs 0.3561 rad). 0.5 % bounds it with margin
-    // while excluding the steel wire (0.9 % below).
-    assert!((by_mass[0] / massless - 1.0).abs() < 0.005, "{} vs {massless}", by_mass[0]);
 }
 
 #[test]

@@ -1,6 +1,10 @@
-//! The paper's preload statements (section 4, Fig. 4 and 5) under the two
-//! preload conventions, with the default point-mass model (10 masses, steel,
-//! x0 = 0.02 m, 10 s, tol 1e-4 as in the paper).
+//! Regression tests: the FMU's own behaviour at the paper's preloads
+//! (section 4, Fig. 4 and 5) under the two preload conventions, with the
+//! default point-mass model (10 masses, steel, x0 = 0.02 m, 10 s, tol 1e-4 as
+//! in the paper). The windows and grids here are centred on what this FMU was
+//! measured to do (e.g. its 661 N flip at 3.92 Hz), not on the paper's
+//! values: they catch a change of the FMU, they do not verify the paper. The
+//! paper's own frequencies and values are tested in tests/paper_claims.rs.
 //!
 //! `F_pre_paper` shortens each of the 11 segment springs by `F/k_v` (a static
 //! tension of 11 F); `F_pre` is a static tension of `F`. The upright position
@@ -8,39 +12,12 @@
 //! (`Parameters::equilibrium_stiffness`), so only the first convention can
 //! make the pendulum pass 90° at the quoted 661–1099 N.
 
-use fibre_pendulum::physics::excitation::Excitation;
+mod paper_runs;
 use fibre_pendulum::physics::parameters::Parameters;
-use fibre_pendulum::simulation::{Method, Simulation};
-use std::f64::consts::FRAC_PI_2;
-
-/// Largest |φ| over 10 s at excitation frequency `f` (stops once past 90°).
-fn peak(f_pre: f64, f_pre_paper: f64, f: f64) -> f64 {
-    let p = Parameters { f_pre, f_pre_paper, f, ..Parameters::default() };
-    let mut sim = Simulation::new(
-        &p,
-        Excitation { x0: p.x0, f, ..Default::default() },
-        1e-4,
-        0.0,
-        Method::Automatic,
-    );
-    let pend = 4 * p.n_masses;
-    let mut peak: f64 = 0.0;
-    for i in 1..=10_000 {
-        sim.advance(i as f64 * 1e-3).unwrap();
-        peak = peak.max(sim.state()[pend].abs());
-        if peak > FRAC_PI_2 {
-            break;
-        }
-    }
-    peak
-}
-
-fn flips(f_pre: f64, f_pre_paper: f64, f: f64) -> bool {
-    peak(f_pre, f_pre_paper, f) > FRAC_PI_2
-}
+use paper_runs::{flips, peak};
 
 #[test]
-fn quoted_1099_n_flips_the_pendulum_at_every_frequency() {
+fn regression_quoted_1099_n_flips_the_pendulum_at_every_frequency() {
     // Paper: "at 1 099 N ... greater than 90 degrees independently of
     // excitation frequency (0.1 Hz to 200 Hz)": 11 x 1099 N = 12 089 N of
     // tension, beyond the stability limit. It is also beyond k_v l_eq =
@@ -60,7 +37,7 @@ fn quoted_1099_n_flips_the_pendulum_at_every_frequency() {
 }
 
 #[test]
-fn quoted_1033_n_flips_only_at_low_frequencies() {
+fn regression_quoted_1033_n_flips_only_at_low_frequencies() {
     // Paper: at 1 033 N beyond 90 degrees for 0.1-2.6 Hz. Measured: flips
     // at 0.1, 0.27 and on a 0.5 Hz grid at 0.5-2.5 Hz; 50 deg at 3 Hz. The
     // segments' rest length is then 4 mm of their 129 mm.
@@ -74,7 +51,7 @@ fn quoted_1033_n_flips_only_at_low_frequencies() {
 }
 
 #[test]
-fn quoted_661_n_flips_in_a_narrow_window_near_3_9_hz() {
+fn regression_661_n_flips_in_the_fmus_window_near_3_92_hz() {
     // Paper: at 661 N the pendulum first passes 90 degrees at 3.83 Hz, not
     // at 3.82 or 3.84 Hz (Fig. 5). The model has such a window, 0.09 Hz
     // higher: on a 0.02 Hz grid over 3.70-4.30 Hz only 3.92 Hz flips (the
@@ -86,7 +63,7 @@ fn quoted_661_n_flips_in_a_narrow_window_near_3_9_hz() {
 }
 
 #[test]
-fn quoted_165_n_moves_the_resonance_up_towards_7_hz() {
+fn regression_165_n_peak_at_the_fmus_6_2_hz() {
     // Paper: at 165 N the extreme moves up to 7 Hz. With 11 x 165 N = 1815 N
     // the linearized frequency is 6.57 Hz and the swept peak (0.2 Hz grid) is
     // at 6.2 Hz; zero preload peaks at 5 Hz.
