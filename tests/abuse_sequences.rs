@@ -53,4 +53,6 @@ fn random_call_sequences_keep_the_oracle() {
         slowest.0
     );
     assert!(total.instances > count / 2 && total.ok > total.calls / 10, "{total:?}");
+    // real FMU states were restored and read back from their bytes
+    assert!(total.restored > 0 && total.deserialized > 0, "{total:?}");
 }

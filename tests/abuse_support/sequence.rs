@@ -33,6 +33,9 @@ pub struct Stats {
     pub ok: u64,
     pub discards: u64,
     pub errors: u64,
+    /// Successful fmi2SetFMUstate and fmi2DeSerializeFMUstate calls: real states used.
+    pub restored: u64,
+    pub deserialized: u64,
 }
 
 impl std::ops::AddAssign for Stats {
@@ -42,6 +45,8 @@ impl std::ops::AddAssign for Stats {
         self.ok += o.ok;
         self.discards += o.discards;
         self.errors += o.errors;
+        self.restored += o.restored;
+        self.deserialized += o.deserialized;
     }
 }
 
@@ -234,6 +239,11 @@ fn step(input: &mut Input, slots: &mut Vec<Slot>, stats: &mut Stats) {
     let before = slot.message_count();
     let (call, status, null_arrays) = call(input, slot, op);
     check(slot, call, status, before, stats);
+    match (call, status) {
+        (Call::SetFmuState, OK) => stats.restored += 1,
+        (Call::DeSerializeFmuState, OK) => stats.deserialized += 1,
+        _ => {}
+    }
     if null_arrays && call.check(slot.interface, slot.expected).is_ok() {
         assert_eq!(status, ERROR, "{}: NULL array with n > 0 accepted", call.name());
     }
