@@ -13,6 +13,11 @@
 //! order, and its error estimate does not see the loss. So the solvers
 //! integrate each branch as a smooth system and stop exactly where a
 //! switching function changes sign ([`events`]), located on the dense output.
+//!
+//! Two candidates of the work-precision study (`docs/work_precision.md`),
+//! [`Rkc`] (stabilized explicit) and [`Ros2w`] (linearly implicit in the
+//! stiff part only), share the step loop of `stepping`; on this model
+//! neither beats DOPRI5 at equal accuracy, so the automatic choice ignores them.
 
 pub mod banded;
 pub mod dopri5;
