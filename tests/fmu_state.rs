@@ -153,3 +153,19 @@ fn misuse_of_state_pointers_is_refused() {
     assert_eq!(again, state);
     free(&s, state);
 }
+
+/// fmi2SetupExperiment accepts an infinite stop time (no NaN, not before the start), so a
+/// state taken after it must deserialize (found by the random sequences with real states).
+#[test]
+fn a_state_with_an_infinite_stop_time_round_trips() {
+    let s = Slave::new();
+    // SAFETY: live instance.
+    let status = unsafe { fmi2SetupExperiment(s.c, 1, 1e-4, 0.0, 1, f64::INFINITY) };
+    assert_eq!(status, OK);
+    let state = get_state(&s);
+    let bytes = serialize(&s, state);
+    let back = deserialize(&s, &bytes).expect("the state's own bytes are accepted");
+    assert_eq!(serialize(&s, back), bytes);
+    free(&s, back);
+    free(&s, state);
+}

@@ -107,8 +107,12 @@ fn decode_payload(r: &mut Reader) -> Result<FmuState, String> {
     check_values(&values)?;
     let (tolerance, start_time) = (r.f64()?, r.f64()?);
     let (has_stop, stop) = (r.u8()?, r.f64()?);
-    if !(tolerance > 0.0 && tolerance < 1.0 && start_time.is_finite() && stop.is_finite()) {
-        return Err(format!("invalid experiment: tolerance {tolerance}, start {start_time}"));
+    // The rules of fmi2SetupExperiment: a stop time may be +inf, never NaN or before the start.
+    let stop_ok = has_stop == 0 || !(stop.is_nan() || stop < start_time);
+    if !(tolerance > 0.0 && tolerance < 1.0 && start_time.is_finite() && stop_ok) {
+        return Err(format!(
+            "invalid experiment: tolerance {tolerance}, start {start_time}, stop {stop}"
+        ));
     }
     let experiment =
         Experiment { tolerance, start_time, stop_time: (has_stop != 0).then_some(stop) };
