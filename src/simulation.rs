@@ -7,7 +7,6 @@
 
 mod derivatives;
 
-use crate::codec::{Reader, Writer};
 use crate::model_description::{index_of, vr, Kind, CONTINUOUS_STATES, N_MASSES};
 use crate::outputs::Outputs;
 use crate::physics::excitation::{Excitation, LinearInput};
@@ -15,6 +14,7 @@ use crate::physics::model::Model;
 use crate::physics::parameters::Parameters;
 use crate::solver::{Banded, Dopri5, OdeSystem, Outcome, Rodas4, SolverError, Stats, Tolerance};
 use crate::values::Values;
+use fmi_export::state_codec::{Reader, Writer};
 
 /// Budget of attempted solver steps for one call of [`Simulation::advance`]:
 /// a base plus a rate per simulated second. The default case needs 3e4

@@ -16,13 +16,22 @@ use fibre_pendulum::fmi2::state_machine::{Call, Interface, ModelState};
 use std::collections::BTreeSet;
 use std::ptr::null_mut;
 
-/// The names of the `extern "C"` functions defined in exports.rs.
-fn exported_functions() -> BTreeSet<String> {
-    let source =
-        [include_str!("../src/fmi2/exports.rs"), include_str!("../src/fmi2/model_exchange.rs")];
-    (source.iter().flat_map(|s| s.lines()))
+/// The names of the generic `extern "C"` functions of fmi-export's C API.
+fn c_api_functions() -> BTreeSet<String> {
+    (include_str!("../fmi-export/src/fmi2/c_api.rs").lines())
         .filter_map(|l| l.trim().split_once("extern \"C\" fn ").map(|(_, rest)| rest))
-        .filter_map(|rest| rest.split('(').next())
+        .filter_map(|rest| rest.split(['(', '<']).next())
+        .map(str::to_string)
+        .collect()
+}
+
+/// The names of the functions `export_fmi2!` exports.
+fn exported_functions() -> BTreeSet<String> {
+    (include_str!("../fmi-export/src/fmi2/export.rs").lines())
+        .map(|l| l.trim())
+        .filter(|l| l.starts_with("fmi2") || l.starts_with("pub extern \"C\" fn fmi2"))
+        .map(|l| l.trim_start_matches("pub extern \"C\" fn "))
+        .filter_map(|l| l.split('(').next())
         .map(str::to_string)
         .collect()
 }
@@ -37,6 +46,7 @@ fn the_call_list_is_every_exported_function() {
     // 44 = the 25 common functions of FMI 2.0, the 10 of Model Exchange and
     // the 9 of Co-Simulation.
     assert_eq!(expected.len(), 44);
+    assert_eq!(c_api_functions(), expected);
     assert_eq!(exported_functions(), expected);
 }
 

@@ -1,7 +1,8 @@
-//! The C boundary's unsafe code is audited: `src/lib.rs` denies
+//! The C boundary's unsafe code is audited: the library of every crate with
+//! FMI code (the pendulum, `fmi-export`, the controller) denies
 //! `unsafe_op_in_unsafe_fn` (every unsafe operation sits in an explicit
 //! `unsafe` block, even inside an `unsafe fn`), and every `unsafe` block and
-//! `unsafe impl` in `src/fmi2` has a `// SAFETY:` comment: on its line, or
+//! `unsafe impl` of their FMI code has a `// SAFETY:` comment: on its line, or
 //! in the comment block just above the statement it belongs to.
 
 use std::path::Path;
@@ -44,22 +45,38 @@ fn has_safety_comment(lines: &[&str], i: usize) -> bool {
     false
 }
 
+/// The crates with FMI code: the generic layer and both FMUs.
+const CRATES: [&str; 3] = [".", "fmi-export", "examples/pd_controller"];
+
 #[test]
-fn lib_denies_unsafe_op_in_unsafe_fn() {
-    let lib =
-        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("src/lib.rs")).unwrap();
-    assert!(lib.lines().any(|l| l.trim() == "#![deny(unsafe_op_in_unsafe_fn)]"));
+fn every_crate_denies_unsafe_op_in_unsafe_fn() {
+    for krate in CRATES {
+        let lib = Path::new(env!("CARGO_MANIFEST_DIR")).join(krate).join("src/lib.rs");
+        let lib = std::fs::read_to_string(lib).unwrap();
+        assert!(lib.lines().any(|l| l.trim() == "#![deny(unsafe_op_in_unsafe_fn)]"), "{krate}");
+    }
+}
+
+/// The `.rs` files under `dir`, recursively.
+fn sources(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.is_dir() {
+            sources(&path, out);
+        } else if path.extension().is_some_and(|e| e == "rs") {
+            out.push(path);
+        }
+    }
 }
 
 #[test]
-fn every_unsafe_block_in_src_fmi2_has_a_safety_comment() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("src/fmi2");
+fn every_unsafe_block_of_the_fmi_code_has_a_safety_comment() {
+    let mut files = Vec::new();
+    for dir in ["src/fmi2", "fmi-export/src", "examples/pd_controller/src"] {
+        sources(&Path::new(env!("CARGO_MANIFEST_DIR")).join(dir), &mut files);
+    }
     let (mut blocks, mut missing) = (0, Vec::new());
-    for entry in std::fs::read_dir(&dir).unwrap() {
-        let path = entry.unwrap().path();
-        if path.extension().is_none_or(|e| e != "rs") {
-            continue;
-        }
+    for path in files {
         let text = std::fs::read_to_string(&path).unwrap();
         let lines: Vec<&str> = text.lines().collect();
         for i in (0..lines.len()).filter(|&i| is_unsafe_block(lines[i])) {
@@ -71,7 +88,7 @@ fn every_unsafe_block_in_src_fmi2_has_a_safety_comment() {
     }
     assert!(blocks > 30, "found only {blocks} unsafe blocks: is the scan broken?");
     assert!(missing.is_empty(), "unsafe blocks without a SAFETY comment:\n{}", missing.join("\n"));
-    println!("[abuse] unsafe blocks in src/fmi2 with a SAFETY comment: {blocks}");
+    println!("[abuse] unsafe blocks of the FMI code with a SAFETY comment: {blocks}");
 }
 
 #[test]

@@ -8,7 +8,7 @@ mod common;
 use abuse_support::{invoke, message_count, messages_since, state};
 use common::{vr, Slave, ERROR, OK, WARNING};
 use fibre_pendulum::fmi2::exports::*;
-use fibre_pendulum::fmi2::model_exchange::*;
+
 use fibre_pendulum::fmi2::state_machine::{Call, Interface, ModelState};
 use fibre_pendulum::fmi2::types::*;
 use fibre_pendulum::model_description::{

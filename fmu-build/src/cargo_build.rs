@@ -5,7 +5,7 @@ use std::env;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-/// The package that holds the FMUs' code.
+/// The package of the pendulum FMU, whose build script generates its model description.
 const PACKAGE: &str = "fibre-pendulum";
 
 /// A shared library to package as an FMU.
@@ -14,17 +14,17 @@ pub enum Binary {
     /// FibrePendulum: the package's library; `n_masses` selects a variant (`None`: the source's
     /// default), whose model description its build script generates (`build.rs`).
     Pendulum { n_masses: Option<usize> },
-    /// PdController: the cdylib example `examples/pd_controller` (the closed-loop example), with
-    /// the model description next to its source.
+    /// PdController: the package `pd-controller` in `examples/pd_controller` (the closed-loop
+    /// example) with its feature `export`, and the model description next to its source.
     Controller,
 }
 
 impl Binary {
-    /// What follows `cargo build --release -p fibre-pendulum`.
+    /// What follows `cargo build --release`.
     fn target_args(self) -> &'static [&'static str] {
         match self {
-            Binary::Pendulum { .. } => &["--lib"],
-            Binary::Controller => &["--example", "pd_controller"],
+            Binary::Pendulum { .. } => &["-p", PACKAGE, "--lib"],
+            Binary::Controller => &["-p", "pd-controller", "--features", "export", "--lib"],
         }
     }
 
@@ -32,7 +32,7 @@ impl Binary {
     fn output(self) -> &'static str {
         match self {
             Binary::Pendulum { .. } => "release/libfibre_pendulum.so",
-            Binary::Controller => "release/examples/libpd_controller.so",
+            Binary::Controller => "release/libpd_controller.so",
         }
     }
 }
@@ -98,12 +98,11 @@ pub fn build_dir(target_dir: &Path, n_masses: Option<usize>) -> PathBuf {
     }
 }
 
-/// Runs `cargo build --release -p fibre-pendulum` for `binary` (with `FIBRE_PENDULUM_N_MASSES`
+/// Runs `cargo build --release` of `binary`'s package (with `FIBRE_PENDULUM_N_MASSES`
 /// for a pendulum variant) and returns the built shared library and its model description.
 pub fn build_library(root: &Path, target_dir: &Path, binary: Binary) -> Result<Built> {
     let cargo = env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let mut args =
-        vec!["build", "--release", "-p", PACKAGE, "--message-format=json-render-diagnostics"];
+    let mut args = vec!["build", "--release", "--message-format=json-render-diagnostics"];
     args.extend(binary.target_args());
     let command = format!("{} {}", cargo.to_string_lossy(), args.join(" "));
     let n_masses = match binary {

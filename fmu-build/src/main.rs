@@ -42,8 +42,9 @@ Options:
                 GUID, 8 N + 2 continuous states and 2 N + 2 event indicators; built in
                 <target dir>/variants/n_masses-N (default: the source's n_masses)
   --no-run      package only; do not load and simulate the FMU
-  --controller  package the closed-loop example's PD controller (examples/pd_controller, with
-                its modelDescription.xml) as PdController.fmu instead; packages only
+  --controller  package the closed-loop example's PD controller (the package pd-controller in
+                examples/pd_controller, with its modelDescription.xml) as PdController.fmu
+                instead; packages only
   --help        print this help";
 
 #[derive(Debug, Default, PartialEq)]

@@ -1,39 +1,33 @@
-//! Serialized FMU states (`fmi2SerializeFMUstate`): pointer-free, versioned,
-//! checked.
+//! The pendulum's part of a serialized FMU state (`fmi2SerializeFMUstate`):
+//! pointer-free, versioned, checked. `fmi_export` frames it (magic
+//! "FPSTATE\0", version, GUID, checksum) after the interface and the state
+//! machine's state:
 //!
 //! ```text
-//! "FPSTATE\0" | version u64 | GUID (u64 length + bytes) | payload (u64 length + bytes) | FNV-1a-64 of payload
-//! payload: interface u8 | state machine state u8 | all variable values | tolerance, start, stop? |
-//!          stale u8 | terminated u8 | input rates x, ψ, given at? |
-//!          simulation? (see Simulation::encode)
+//! payload: all variable values | tolerance, start, stop? | stale u8 | terminated u8 |
+//!          input rates x, ψ, given at? | simulation? (see Simulation::encode)
 //! ```
 //!
-//! All numbers little-endian. Loading checks magic, version, GUID, lengths,
-//! checksum, and that every value lies in its declared range, so a state from
-//! another build, a truncated or a corrupted one is refused with a message.
+//! All numbers little-endian. Loading checks that every value lies in its
+//! declared range, so a state from another build, a truncated or a corrupted
+//! one is refused with a message.
 
-use super::instance::{Experiment, FmuState, InputRates, Run};
-use super::state_machine::{Interface, ModelState};
-use crate::codec::{fnv1a, Reader, Writer};
-use crate::model_description::{Causality, GUID, VARIABLES};
+use super::instance::{Experiment, InputRates, Pendulum, Run};
+use crate::model_description::{Causality, VARIABLES};
 use crate::physics::parameters::Parameters;
 use crate::simulation::Simulation;
 use crate::values::Values;
+use fmi_export::fmi2::state_machine::Interface;
+use fmi_export::state_codec::{Reader, Writer};
 
-const MAGIC: &[u8; 8] = b"FPSTATE\0";
+/// Magic bytes of the frame.
+pub const MAGIC: &[u8; 8] = b"FPSTATE\0";
 /// 2: the interface (Model Exchange or Co-Simulation) and the locked branches.
-const VERSION: u64 = 2;
+pub const VERSION: u64 = 2;
 
-/// The bytes of `state`.
-pub fn serialize(state: &FmuState) -> Vec<u8> {
-    let mut p = Writer::default();
-    p.u8(match state.interface {
-        Interface::ModelExchange => 0,
-        Interface::CoSimulation => 1,
-    });
-    let index = ModelState::ALL.iter().position(|s| *s == state.state).expect("a listed state");
-    p.u8(index as u8);
-    let run = &state.run;
+/// Writes the payload of `model`.
+pub fn encode(model: &Pendulum, p: &mut Writer) {
+    let run = &model.run;
     p.f64s(run.values.slots());
     let e = run.experiment;
     p.f64(e.tolerance);
@@ -49,59 +43,12 @@ pub fn serialize(state: &FmuState) -> Vec<u8> {
     p.f64(r.given_at.unwrap_or(0.0));
     p.u8(run.simulation.is_some() as u8);
     if let Some(sim) = &run.simulation {
-        sim.encode(&mut p);
+        sim.encode(p);
     }
-    let mut w = Writer::default();
-    w.bytes.extend_from_slice(MAGIC);
-    w.u64(VERSION);
-    w.bytes(GUID.as_bytes());
-    w.bytes(&p.bytes);
-    w.u64(fnv1a(&p.bytes));
-    w.bytes
 }
 
-/// The FMU state in `bytes`, or why they are not one of this FMU.
-pub fn deserialize(bytes: &[u8]) -> Result<FmuState, String> {
-    let mut r = Reader::new(bytes);
-    let magic = (0..8).map(|_| r.u8()).collect::<Result<Vec<u8>, _>>()?;
-    if magic != MAGIC {
-        return Err("not a serialized FibrePendulum state (wrong magic bytes)".into());
-    }
-    let version = r.u64()?;
-    if version != VERSION {
-        return Err(format!("format version {version}; this FMU reads version {VERSION}"));
-    }
-    let guid = r.bytes()?;
-    if guid != GUID.as_bytes() {
-        return Err(format!(
-            "the state belongs to the FMU with GUID {:?}, not to this one ({GUID})",
-            String::from_utf8_lossy(guid)
-        ));
-    }
-    let payload = r.bytes()?;
-    let checksum = r.u64()?;
-    if r.remaining() != 0 {
-        return Err(format!("{} unexpected bytes after the state", r.remaining()));
-    }
-    if fnv1a(payload) != checksum {
-        return Err("checksum mismatch: the state is corrupted".into());
-    }
-    let state = decode_payload(&mut Reader::new(payload))?;
-    Ok(state)
-}
-
-fn decode_payload(r: &mut Reader) -> Result<FmuState, String> {
-    let interface = match r.u8()? {
-        0 => Interface::ModelExchange,
-        1 => Interface::CoSimulation,
-        i => return Err(format!("unknown interface {i}")),
-    };
-    let index = r.u8()? as usize;
-    let state =
-        *ModelState::ALL.get(index).ok_or(format!("unknown state machine state {index}"))?;
-    if !state.is_of(interface) {
-        return Err(format!("state {} is not one of {}", state.name(), interface.name()));
-    }
+/// The model of an instance of `interface` from its payload, checked.
+pub fn decode(r: &mut Reader, interface: Interface) -> Result<Pendulum, String> {
     let values = Values::from_slots(r.f64s(VARIABLES.len(), "variable values")?)
         .expect("length checked by the reader");
     check_values(&values)?;
@@ -126,12 +73,8 @@ fn decode_payload(r: &mut Reader) -> Result<FmuState, String> {
             Some(Simulation::decode(r, &params, tolerance)?)
         }
     };
-    if r.remaining() != 0 {
-        return Err(format!("{} unexpected bytes in the payload", r.remaining()));
-    }
-    Ok(FmuState {
+    Ok(Pendulum {
         interface,
-        state,
         run: Run { values, experiment, simulation, stale, terminated, rates },
     })
 }

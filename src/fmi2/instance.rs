@@ -1,14 +1,13 @@
-//! One FMU instance: values, experiment, simulation and FMI state.
+//! The pendulum as an FMI model: values, experiment and simulation of one instance.
 //!
 //! Every method validates its arguments completely before it changes
 //! anything, so a rejected call leaves the instance as it was (and in the
-//! state it was in): the master may correct the call and go on.
+//! state it was in): the master may correct the call and go on. The FMI
+//! layer (`fmi_export`) calls these methods through the [`fmi_export::fmi2::Model`]
+//! implementation in `model.rs`.
 
 mod derivatives;
 
-use super::logger::{Category, Logger};
-use super::state_machine::{Interface, ModelState};
-use super::types::Status;
 use crate::model_description::N_MASSES;
 use crate::model_description::{index_of, Causality, Kind, Variability, Variable, VARIABLES};
 use crate::model_description::{vr, ContinuousState, CONTINUOUS_STATES, DEFAULT_TOLERANCE};
@@ -16,6 +15,9 @@ use crate::physics::excitation::{Excitation, LinearInput};
 use crate::physics::parameters::Parameters;
 use crate::simulation::{write_calculated_parameters, Method, Simulation};
 use crate::values::Values;
+use fmi_export::fmi2::state_machine::{Interface, ModelState};
+use fmi_export::fmi2::Context;
+pub use fmi_export::status::{FmiError, FmiResult, Status};
 
 /// Whether `v` is one of `states` or the derivative of one.
 fn is_state_among(v: &Variable, states: &[ContinuousState]) -> bool {
@@ -27,28 +29,6 @@ fn is_state_among(v: &Variable, states: &[ContinuousState]) -> bool {
 fn is_mass_state(v: &Variable) -> bool {
     is_state_among(v, &CONTINUOUS_STATES[2..])
 }
-
-/// A failed call: the status to return and the message to log.
-#[derive(Clone, Debug, PartialEq)]
-pub struct FmiError {
-    pub status: Status,
-    pub message: String,
-}
-
-impl FmiError {
-    pub fn error(message: impl Into<String>) -> Self {
-        Self { status: Status::Error, message: message.into() }
-    }
-}
-
-/// A plain message is an error (`?` on the C-argument helpers, `c_args`).
-impl From<String> for FmiError {
-    fn from(message: String) -> Self {
-        Self::error(message)
-    }
-}
-
-pub type FmiResult<T = ()> = Result<T, FmiError>;
 
 /// The experiment set up by `fmi2SetupExperiment`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -69,8 +49,7 @@ impl Default for Experiment {
 const TIME_SLACK: f64 = 1e-9;
 
 /// A number as messages show it: plain, or in exponent notation when very
-/// large or small (abuse-test fix: `{}` printed 1e300 with 301 digits and
-/// 5e-324 with 324 decimals).
+/// large or small (so 1e300 does not print with 301 digits).
 struct Num(f64);
 
 impl std::fmt::Display for Num {
@@ -84,18 +63,15 @@ impl std::fmt::Display for Num {
     }
 }
 
-/// An FMU instance.
-#[derive(Debug)]
-pub struct Instance {
-    pub logger: Logger,
+/// An instance of this FMU as the layer holds it (the component pointer points to one).
+pub type Instance = fmi_export::fmi2::instance::Instance<Pendulum>;
+
+/// The pendulum model of one FMU instance; a clone is its FMU state.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pendulum {
     /// `fmuType` of `fmi2Instantiate`.
     pub interface: Interface,
-    pub state: ModelState,
-    pub(super) run: Run,
-    /// Test-only (feature `fault-injection`): a fault was injected already;
-    /// faults are injected once per instance, so `fmi2Reset` can recover it.
-    #[cfg(feature = "fault-injection")]
-    pub fault_injected: bool,
+    pub(crate) run: Run,
 }
 
 /// Everything of an instance that its FMU state captures, but the state
@@ -148,61 +124,15 @@ impl Default for Run {
     }
 }
 
-/// An FMU state (`fmi2FMUstate`): a copy of an instance without its logger.
-#[derive(Clone, Debug, PartialEq)]
-pub struct FmuState {
-    pub(crate) interface: Interface,
-    pub(crate) state: ModelState,
-    pub(crate) run: Run,
-}
-
-impl Instance {
-    pub fn new(logger: Logger, interface: Interface) -> Self {
-        Self {
-            logger,
-            interface,
-            state: ModelState::Instantiated,
-            run: Run::default(),
-            #[cfg(feature = "fault-injection")]
-            fault_injected: false,
-        }
-    }
-
-    /// `fmi2GetFMUstate`: a copy of everything but the logger.
-    pub fn fmu_state(&self) -> FmuState {
-        FmuState { interface: self.interface, state: self.state, run: self.run.clone() }
-    }
-
-    /// `fmi2SetFMUstate`: back to a copy taken by [`Self::fmu_state`] of an
-    /// instance of the same interface.
-    pub fn set_fmu_state(&mut self, s: &FmuState) -> FmiResult {
-        if s.interface != self.interface {
-            return Err(FmiError::error(format!(
-                "the FMU state was taken from a {} instance; this instance is {}",
-                s.interface.name(),
-                self.interface.name()
-            )));
-        }
-        self.state = s.state;
-        self.run.clone_from(&s.run);
-        self.event(&format!("FMU state restored (state {})", s.state.name()));
-        Ok(())
-    }
-
-    /// Logs at the `logEvents` category.
-    pub(super) fn event(&self, message: &str) {
-        self.logger.log(Status::Ok, Category::Events, message);
-    }
-
-    /// `fmi2Reset`: back to the state right after `fmi2Instantiate`.
-    pub fn reset(&mut self) {
-        self.state = ModelState::Instantiated;
-        self.run = Run::default();
-        self.event("reset to the instantiated state with start values");
+impl Pendulum {
+    /// Right after `fmi2Instantiate`: start values, default experiment.
+    pub fn new(interface: Interface) -> Self {
+        Self { interface, run: Run::default() }
     }
 
     pub fn setup_experiment(
         &mut self,
+        ctx: &Context,
         tolerance: Option<f64>,
         start_time: f64,
         stop_time: Option<f64>,
@@ -231,7 +161,7 @@ impl Instance {
         self.run.experiment =
             Experiment { tolerance: tolerance.unwrap_or(DEFAULT_TOLERANCE), start_time, stop_time };
         self.run.stale = true;
-        self.event(&format!(
+        ctx.event(&format!(
             "experiment: tolerance {} ({}), start {start_time} s, stop {}",
             self.run.experiment.tolerance,
             if tolerance.is_some() { "from the master" } else { "default" },
@@ -270,25 +200,21 @@ impl Instance {
         Ok(())
     }
 
-    pub fn enter_initialization_mode(&mut self) -> FmiResult {
+    pub fn enter_initialization_mode(&mut self, ctx: &Context) -> FmiResult {
         self.rebuild()?;
-        self.state = ModelState::InitializationMode;
-        self.event("entered initialization mode");
+        ctx.event("entered initialization mode");
         Ok(())
     }
 
-    pub fn exit_initialization_mode(&mut self) -> FmiResult {
+    /// Then stepComplete (Co-Simulation) or event mode (Model Exchange: the
+    /// branches from the initial state, held since the rebuild;
+    /// fmi2NewDiscreteStates updates them for set inputs).
+    pub fn exit_initialization_mode(&mut self, ctx: &Context) -> FmiResult {
         if self.run.stale {
             self.rebuild()?;
         }
-        self.state = match self.interface {
-            Interface::CoSimulation => ModelState::StepComplete,
-            // The branches from the initial state (they were held since the
-            // rebuild); fmi2NewDiscreteStates updates them for set inputs.
-            Interface::ModelExchange => ModelState::EventMode,
-        };
         let p = Parameters::from_values(&self.run.values);
-        self.event(&format!(
+        ctx.event(&format!(
             "initialized: l_eq = {} m, l_v0 = {} m, f_natural = {} Hz; {} states, solver {}",
             p.l_eq(),
             p.l_v0(),
@@ -299,11 +225,10 @@ impl Instance {
         Ok(())
     }
 
-    pub fn terminate(&mut self) {
-        self.state = ModelState::Terminated;
+    pub fn terminate(&mut self, ctx: &Context) {
         if let Some(sim) = &self.run.simulation {
             let s = sim.stats();
-            self.event(&format!(
+            ctx.event(&format!(
                 "terminated at t = {} s; solver: {} steps accepted, {} rejected, {} RHS evaluations",
                 sim.time(),
                 s.accepted,
@@ -318,7 +243,9 @@ impl Instance {
         self.run.simulation.as_ref().expect("simulation exists after initialization")
     }
 
-    pub fn do_step(&mut self, t: f64, h: f64) -> FmiResult<Status> {
+    /// `fmi2DoStep`; a step the solver cannot complete is discarded (the
+    /// layer moves the instance to stepFailed).
+    pub fn do_step(&mut self, t: f64, h: f64) -> FmiResult {
         let now = self.simulation().time();
         if !(h > 0.0 && h.is_finite()) {
             return Err(FmiError::error(format!(
@@ -336,8 +263,8 @@ impl Instance {
             )));
         }
         let t_end = t + h;
-        // Abuse-test fix: a step too small for the resolution of time (at
-        // t = 1e15 s, 1 ms) returned fmi2OK without advancing the time.
+        // A step too small for the resolution of time (at t = 1e15 s, 1 ms)
+        // would not advance it.
         if t_end <= now {
             return Err(FmiError::error(format!(
                 "communicationStepSize = {} s does not advance the time {} s (below the \
@@ -359,10 +286,9 @@ impl Instance {
         let sim = self.run.simulation.as_mut().expect("simulation exists after initialization");
         // Outputs are derived from the state when read (`get`), not here.
         match sim.advance(t_end) {
-            Ok(()) => Ok(Status::Ok),
+            Ok(()) => Ok(()),
             Err(e) => {
                 self.run.terminated = true;
-                self.state = ModelState::StepFailed;
                 Err(FmiError {
                     status: Status::Discard,
                     message: format!(
@@ -405,13 +331,13 @@ impl Instance {
         Ok(())
     }
 
-    /// `fmi2GetReal/Integer/Boolean`: values as `f64`, with the status to
-    /// return: `Warning` (with its message, as every warning) when
+    /// `fmi2GetReal/Integer/Boolean`: values as `f64`; `Err` with `Warning`
+    /// (values valid, with its message, as every warning) when
     /// `vrs` holds point-mass states of the described layout that a
     /// Co-Simulation instance running another `n_masses` does not have; they
     /// read as 0. Masters that read every variable after each step (libcosim
     /// does) must not be stopped by that.
-    pub fn get(&mut self, kind: Kind, vrs: &[u32], out: &mut [f64]) -> FmiResult<Status> {
+    pub fn get(&mut self, kind: Kind, vrs: &[u32], out: &mut [f64]) -> FmiResult {
         let mut indices = Vec::with_capacity(vrs.len());
         Self::resolve(kind, vrs, &mut indices)?;
         if self.run.stale {
@@ -434,9 +360,8 @@ impl Instance {
             }
         }
         let is_absent = |i: usize| absent.is_some() && is_mass_state(&VARIABLES[i]);
-        // Abuse-test fix: values the model leaves undefined (e.g. x_B with
-        // f = 1.8e308 Hz, whose phase 2*pi*f*t overflows) were returned as NaN
-        // with fmi2OK. Refuse them instead, naming the variable.
+        // Values the model leaves undefined (e.g. x_B with f = 1.8e308 Hz,
+        // whose phase 2*pi*f*t overflows) are refused, naming the variable.
         if let Some(&i) = indices.iter().find(|&&i| !is_absent(i) && self.run.values.at(i).is_nan())
         {
             let t = self
@@ -454,7 +379,7 @@ impl Instance {
         for (o, &i) in out.iter_mut().zip(&indices) {
             *o = if is_absent(i) { 0.0 } else { self.run.values.at(i) };
         }
-        let Some(i) = absent else { return Ok(Status::Ok) };
+        let Some(i) = absent else { return Ok(()) };
         let n = self.run.values.integer(vr::N_MASSES);
         Err(FmiError {
             status: Status::Warning,
@@ -471,7 +396,7 @@ impl Instance {
     }
 
     /// Why `variable` cannot be set to `value` now, if it cannot.
-    fn check_set(&self, variable: &Variable, value: f64) -> Result<(), String> {
+    fn check_set(&self, ctx: &Context, variable: &Variable, value: f64) -> Result<(), String> {
         let name = variable.name;
         match variable.causality {
             Causality::Output | Causality::CalculatedParameter | Causality::Local => {
@@ -488,7 +413,7 @@ impl Instance {
             Causality::Parameter
                 if variable.variability == Variability::Fixed
                     && !matches!(
-                        self.state,
+                        ctx.state,
                         ModelState::Instantiated | ModelState::InitializationMode
                     ) =>
             {
@@ -501,7 +426,6 @@ impl Instance {
         }
         let (lo, hi) =
             (variable.min.unwrap_or(f64::NEG_INFINITY), variable.max.unwrap_or(f64::INFINITY));
-        // Abuse-test fix: the message names the allowed range here too.
         if !value.is_finite() {
             return Err(format!(
                 "{name} = {value} is not a finite number; allowed: finite values in [{lo}, {hi}]"
@@ -513,20 +437,20 @@ impl Instance {
         if variable.causality == Causality::Parameter {
             Parameters::check_value(variable.vr, value).map_err(|e| format!("{name} {e}"))?;
         }
-        self.check_set_model_exchange(variable, value)
+        self.check_set_model_exchange(ctx, variable, value)
     }
 
     /// `fmi2SetReal/Integer/Boolean`: all values are checked before any is set.
-    pub fn set(&mut self, kind: Kind, vrs: &[u32], values: &[f64]) -> FmiResult {
+    pub fn set(&mut self, ctx: &Context, kind: Kind, vrs: &[u32], values: &[f64]) -> FmiResult {
         let mut indices = Vec::with_capacity(vrs.len());
         Self::resolve(kind, vrs, &mut indices)?;
         for (&i, &value) in indices.iter().zip(values) {
-            self.check_set(&VARIABLES[i], value).map_err(FmiError::error)?;
+            self.check_set(ctx, &VARIABLES[i], value).map_err(FmiError::error)?;
         }
         for (&i, &value) in indices.iter().zip(values) {
             self.run.values.set_at(i, value);
         }
-        match self.state {
+        match ctx.state {
             ModelState::StepComplete | ModelState::EventMode | ModelState::ContinuousTimeMode => {
                 self.apply_to_running_simulation(&indices)
             }
@@ -565,6 +489,7 @@ impl Instance {
     /// `fmi2SetRealInputDerivatives`: first derivatives of `x` and `ψ`.
     pub fn set_input_derivatives(
         &mut self,
+        ctx: &Context,
         vrs: &[u32],
         orders: &[i32],
         rates: &[f64],
@@ -594,7 +519,7 @@ impl Instance {
             }
             *(if r == vr::X { &mut new.x } else { &mut new.psi }) = rate;
         }
-        match self.state {
+        match ctx.state {
             ModelState::StepComplete => {
                 let sim =
                     self.run.simulation.as_mut().expect("simulation exists after initialization");

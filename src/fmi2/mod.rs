@@ -1,12 +1,16 @@
-//! The FMI 2.0 interfaces: Model Exchange and Co-Simulation in one binary.
+//! The pendulum as an FMI 2.0 model (Model Exchange and Co-Simulation in one binary): the
+//! [`fmi_export::fmi2::Model`] implementation of [`Pendulum`] and its exported C API. The
+//! FMI-generic layer (C types, state machine, logger, gateway) is the `fmi_export` crate.
 
-pub mod c_args;
-pub mod exports;
-#[cfg(feature = "fault-injection")]
-pub mod fault_injection;
-pub mod fmu_state;
+mod fmu_state;
 pub mod instance;
-pub mod logger;
-pub mod model_exchange;
-pub mod state_machine;
-pub mod types;
+mod model;
+mod model_exchange;
+
+pub use fmi_export::fmi2::{state_machine, types};
+pub use instance::Pendulum;
+
+/// The exported `fmi2*` functions of the FibrePendulum binary.
+pub mod exports {
+    fmi_export::export_fmi2!(crate::fmi2::Pendulum);
+}

@@ -8,7 +8,7 @@
 use crate::common::{callbacks, Log, Slave, DISCARD, ERROR, OK};
 use fibre_pendulum::fmi2::exports::*;
 use fibre_pendulum::fmi2::instance::Instance;
-use fibre_pendulum::fmi2::model_exchange::*;
+
 use fibre_pendulum::fmi2::state_machine::{Call, ModelState};
 use fibre_pendulum::fmi2::types::*;
 use fibre_pendulum::model_description::{

@@ -2,10 +2,11 @@
 //! argument checks and the choice of the derivative; the derivatives come
 //! from [`crate::simulation::Simulation`] (`simulation/derivatives.rs`).
 
-use super::{FmiError, FmiResult, Instance, Num};
-use crate::fmi2::state_machine::ModelState;
+use super::{FmiError, FmiResult, Num, Pendulum};
 use crate::model_description::{index_of, vr, Causality, Kind, VARIABLES};
 use crate::simulation::Simulation;
+use fmi_export::fmi2::state_machine::ModelState;
+use fmi_export::fmi2::Context;
 
 /// `maxOutputDerivativeOrder` of the model description.
 const MAX_OUTPUT_DERIVATIVE_ORDER: i32 = 1;
@@ -46,7 +47,7 @@ fn write_derivatives(by_slot: &[f64], slots: &[usize], out: &mut [f64], t: f64) 
     Ok(())
 }
 
-impl Instance {
+impl Pendulum {
     /// The simulation the outputs are read from, brought up to date.
     fn current_simulation(&mut self) -> FmiResult<&Simulation> {
         if self.run.stale {
@@ -87,12 +88,13 @@ impl Instance {
     /// its seeds).
     pub fn directional_derivative(
         &mut self,
+        ctx: &Context,
         unknowns: &[u32],
         knowns: &[u32],
         seed: &[f64],
         out: &mut [f64],
     ) -> FmiResult {
-        let initial = self.state == ModelState::InitializationMode;
+        let initial = ctx.state == ModelState::InitializationMode;
         let unknown_kinds: &[Causality] = if initial {
             &[Causality::Output, Causality::CalculatedParameter]
         } else {

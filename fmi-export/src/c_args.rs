@@ -1,6 +1,5 @@
 //! The C arguments of the FMI functions as Rust values: arrays as slices
-//! (checked for NULL) and strings. Shared, as source, with the closed-loop
-//! example's controller FMU (`examples/pd_controller`).
+//! (checked for NULL) and strings.
 
 use std::ffi::{c_char, CStr};
 

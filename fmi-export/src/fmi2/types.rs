@@ -30,22 +30,7 @@ pub const FMI2_PENDING_STATUS: Fmi2StatusKind = 1;
 pub const FMI2_LAST_SUCCESSFUL_TIME: Fmi2StatusKind = 2;
 pub const FMI2_TERMINATED: Fmi2StatusKind = 3;
 
-/// `fmi2Status` values.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
-pub enum Status {
-    Ok = 0,
-    Warning = 1,
-    Discard = 2,
-    Error = 3,
-    Fatal = 4,
-}
-
-impl Status {
-    /// The C value.
-    pub fn code(self) -> Fmi2Status {
-        self as Fmi2Status
-    }
-}
+pub use crate::status::Status;
 
 /// `fmi2CallbackLogger`: a printf-style variadic function.
 pub type CallbackLogger = Option<
@@ -71,4 +56,16 @@ pub struct CallbackFunctions {
     pub free_memory: CallbackFreeMemory,
     pub step_finished: StepFinished,
     pub component_environment: Fmi2ComponentEnvironment,
+}
+
+/// `fmi2EventInfo`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct EventInfo {
+    pub new_discrete_states_needed: Fmi2Boolean,
+    pub terminate_simulation: Fmi2Boolean,
+    pub nominals_of_continuous_states_changed: Fmi2Boolean,
+    pub values_of_continuous_states_changed: Fmi2Boolean,
+    pub next_event_time_defined: Fmi2Boolean,
+    pub next_event_time: Fmi2Real,
 }

@@ -5,6 +5,8 @@
 //! and StepFailed Co-Simulation's. Each call belongs to both interfaces or to
 //! one ([`Call::interface`]).
 
+use crate::status::Status;
+
 /// The interface an instance was instantiated for (`fmuType`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Interface {
@@ -267,7 +269,7 @@ impl Call {
             ExitInitializationMode => INIT,
             Terminate => COMPLETE | FAILED | EVENT | CONTINUOUS,
             GetReal | GetInteger | GetBoolean | GetString => READABLE,
-            // Which variables may be set in which state: Instance::check_set.
+            // Which variables may be set in which state: the model's set_* methods.
             SetReal => INSTANTIATED | INIT | COMPLETE | EVENT | CONTINUOUS,
             SetInteger | SetBoolean | SetString => INSTANTIATED | INIT | COMPLETE | EVENT,
             GetFmuState
@@ -292,6 +294,31 @@ impl Call {
             }
             GetDerivatives => EVENT | CONTINUOUS | TERMINATED | ERROR,
             GetNominalsOfContinuousStates => INSTANTIATED | EVENT | CONTINUOUS | TERMINATED | ERROR,
+        }
+    }
+
+    /// The state after this call returned `status` in `state` (the standard's transitions;
+    /// `fmi2SetFMUstate` sets the state of the snapshot itself). A call that fails with
+    /// fmi2Error changes no state, so the master may correct it and go on.
+    pub fn transition(self, interface: Interface, state: ModelState, status: Status) -> ModelState {
+        use Call::*;
+        if status == Status::Discard && self == DoStep {
+            return ModelState::StepFailed;
+        }
+        if status > Status::Warning {
+            return state;
+        }
+        match self {
+            EnterInitializationMode => ModelState::InitializationMode,
+            ExitInitializationMode => match interface {
+                Interface::CoSimulation => ModelState::StepComplete,
+                Interface::ModelExchange => ModelState::EventMode,
+            },
+            Terminate => ModelState::Terminated,
+            Reset => ModelState::Instantiated,
+            EnterEventMode => ModelState::EventMode,
+            EnterContinuousTimeMode => ModelState::ContinuousTimeMode,
+            _ => state,
         }
     }
 

@@ -67,36 +67,15 @@
 //! `h = 1 ms`, a phase lag of `ω_c h = 2.2°`. The closed-loop poles of that sampled loop are in
 //! `examples/closed_loop.py` and checked by `tests/python/test_closed_loop.py`.
 //!
-//! This library is self-contained: it shares the pendulum's FMI plumbing (C types, state
-//! machine, logger, C arguments) as source files, not by linking the `fibre_pendulum` rlib, whose `fmi2*`
-//! exports would clash with these.
+//! The FMI layer is the workspace crate `fmi-export`: [`controller::PdController`] implements
+//! its model trait, and with the feature `export` this library's cdylib exports the FMI 2.0
+//! functions ([`fmi_export::export_fmi2!`]).
 #![deny(unsafe_op_in_unsafe_fn)]
 
-mod exports;
-mod instance;
+pub mod controller;
 
-// The pendulum FMU's FMI 2.0 plumbing, compiled into this library from the same files.
-#[path = "../../src/fmi2/c_args.rs"]
-mod c_args;
-#[allow(dead_code)]
-#[path = "../../src/fmi2/logger.rs"]
-mod logger;
-#[allow(dead_code)]
-#[path = "../../src/fmi2/state_machine.rs"]
-mod state_machine;
-#[allow(dead_code)]
-#[path = "../../src/fmi2/types.rs"]
-mod types;
-
-/// What `logger` needs from the interface: the declared log categories.
-mod model_description {
-    /// `LogCategories` of `modelDescription.xml`, in declaration order.
-    pub const LOG_CATEGORIES: [&str; 5] =
-        ["logStatusError", "logStatusDiscard", "logStatusWarning", "logEvents", "logCalls"];
-}
-
-/// `guid` of `modelDescription.xml` (checked against it by a test).
-const GUID: &str = "{f72982c9-0343-4eba-a1d4-c0bec74ed84d}";
+#[cfg(feature = "export")]
+fmi_export::export_fmi2!(controller::PdController);
 
 /// The PD law with its actuator limit.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -119,9 +98,9 @@ impl PdLaw {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use instance::{Causality, VARIABLES};
+    use controller::{Causality, GUID, LOG_CATEGORIES, VARIABLES};
 
-    const XML: &str = include_str!("modelDescription.xml");
+    const XML: &str = include_str!("../modelDescription.xml");
 
     #[test]
     fn law_opposes_the_deflection_and_saturates() {
@@ -137,7 +116,7 @@ mod tests {
     fn the_model_description_declares_this_binary() {
         assert!(XML.contains(&format!("guid=\"{GUID}\"")));
         assert!(XML.contains("modelIdentifier=\"PdController\""));
-        for category in model_description::LOG_CATEGORIES {
+        for category in LOG_CATEGORIES {
             assert!(XML.contains(&format!("<Category name=\"{category}\"")), "{category}");
         }
         for v in VARIABLES {

@@ -1,5 +1,13 @@
-//! A little-endian byte format for serialized FMU states: writer and a
-//! reader that reports truncation instead of panicking.
+//! Serialized FMU states: a little-endian byte format (a writer, and a reader that reports
+//! truncation instead of panicking) and the frame around a model's payload:
+//!
+//! ```text
+//! magic (8 bytes) | version u64 | GUID (u64 length + bytes) | payload (u64 length + bytes) | FNV-1a-64 of payload
+//! ```
+//!
+//! [`unframe`] checks magic, version, GUID, lengths and checksum, so a state from another
+//! FMU or build, a truncated or a corrupted one is refused with a message before the model
+//! reads its payload.
 
 /// Appends values to a byte buffer.
 #[derive(Default)]
@@ -81,9 +89,75 @@ pub fn fnv1a(bytes: &[u8]) -> u64 {
         .fold(0xcbf2_9ce4_8422_2325, |h, b| (h ^ u64::from(*b)).wrapping_mul(0x100_0000_01b3))
 }
 
+/// What identifies the serialized states of one model: its magic bytes, its format version
+/// and its GUID.
+#[derive(Clone, Copy, Debug)]
+pub struct Format {
+    pub magic: &'static [u8; 8],
+    pub version: u64,
+    pub guid: &'static str,
+}
+
+/// The serialized state of `payload`.
+pub fn frame(format: &Format, payload: &[u8]) -> Vec<u8> {
+    let mut w = Writer::default();
+    w.bytes.extend_from_slice(format.magic);
+    w.u64(format.version);
+    w.bytes(format.guid.as_bytes());
+    w.bytes(payload);
+    w.u64(fnv1a(payload));
+    w.bytes
+}
+
+/// The payload of a serialized state of `format`, or why `bytes` are not one.
+pub fn unframe<'a>(format: &Format, bytes: &'a [u8]) -> Result<&'a [u8], String> {
+    let mut r = Reader::new(bytes);
+    let magic = (0..8).map(|_| r.u8()).collect::<Result<Vec<u8>, _>>()?;
+    if magic != format.magic {
+        return Err("not a serialized state of this FMU (wrong magic bytes)".into());
+    }
+    let version = r.u64()?;
+    if version != format.version {
+        return Err(format!("format version {version}; this FMU reads version {}", format.version));
+    }
+    let guid = r.bytes()?;
+    if guid != format.guid.as_bytes() {
+        return Err(format!(
+            "the state belongs to the FMU with GUID {:?}, not to this one ({})",
+            String::from_utf8_lossy(guid),
+            format.guid
+        ));
+    }
+    let payload = r.bytes()?;
+    let checksum = r.u64()?;
+    if r.remaining() != 0 {
+        return Err(format!("{} unexpected bytes after the state", r.remaining()));
+    }
+    if fnv1a(payload) != checksum {
+        return Err("checksum mismatch: the state is corrupted".into());
+    }
+    Ok(payload)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn frames_are_checked() {
+        let f = Format { magic: b"TESTSTAT", version: 3, guid: "{g}" };
+        let bytes = frame(&f, b"payload");
+        assert_eq!(unframe(&f, &bytes).unwrap(), b"payload");
+        let other = Format { guid: "{h}", ..f };
+        assert!(unframe(&other, &bytes).unwrap_err().contains("GUID"));
+        let newer = Format { version: 4, ..f };
+        assert!(unframe(&newer, &bytes).unwrap_err().contains("version 3"));
+        let mut corrupt = bytes.clone();
+        corrupt[40] ^= 1;
+        assert!(unframe(&f, &corrupt).unwrap_err().contains("checksum"));
+        assert!(unframe(&f, &bytes[..bytes.len() - 1]).unwrap_err().contains("truncated"));
+        assert!(unframe(&f, b"XXXXXXXX").unwrap_err().contains("magic"));
+    }
 
     #[test]
     fn round_trip_and_truncation() {

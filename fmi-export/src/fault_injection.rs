@@ -1,5 +1,5 @@
 //! Test-only fault injection (cargo feature `fault-injection`, off by default;
-//! the packaged FMU is built without it).
+//! a packaged FMU is built without it).
 //!
 //! An instance whose name is [`PANIC`] panics inside the body of `fmi2DoStep`;
 //! one named `fault-injection:panic:<fmi2Function>` (e.g.
