@@ -18,16 +18,15 @@
 //!   variant's binary.
 //!
 //! The completed XML is written to `$OUT_DIR/modelDescription.xml` (fmu-build
-//! packages exactly that file) and then parsed like any model description to
-//! write `$OUT_DIR/model_description.rs`: the GUID, the model identifier, the
-//! log categories, the default tolerance, one `vr::NAME` constant per
-//! variable, the variable table with causality, variability and start values,
-//! and the continuous states in the order of `ModelStructure/Derivatives`.
-//! The library includes that file, so the binary's tables and the packaged XML
-//! come from one generation step and cannot disagree.
+//! packages exactly that file) and then given to the workspace's generator
+//! (`fmi-codegen`, which the controller FMU's build script uses as well) for
+//! `$OUT_DIR/model_description.rs`: the GUID, the log categories, one
+//! `vr::NAME` constant per variable, the variable table and the continuous
+//! states; `$OUT_DIR/layout.rs` adds `N_MASSES`. The library includes both, so
+//! the binary's tables and the packaged XML come from one generation step and
+//! cannot disagree.
 
-use quick_xml::events::{BytesStart, Event};
-use quick_xml::Reader;
+use fmi_codegen::{parse, Description, Variable};
 use std::fmt::Write as _;
 use std::{env, fs, path::PathBuf};
 
@@ -36,104 +35,6 @@ const XML: &str = "modelDescription/modelDescription.xml";
 const N_MASSES_ENV: &str = "FIBRE_PENDULUM_N_MASSES";
 /// Largest `n_masses` (the `max` of its declaration is checked against it).
 const MAX_MASSES: usize = 50;
-
-#[derive(Default, Clone)]
-struct Variable {
-    name: String,
-    vr: u32,
-    causality: String,
-    variability: String,
-    kind: String,
-    start: Option<String>,
-    min: Option<String>,
-    max: Option<String>,
-    nominal: Option<String>,
-    /// Index (1-based) of the state this variable is the derivative of.
-    derivative: Option<usize>,
-}
-
-#[derive(Default)]
-struct Description {
-    guid: String,
-    model_identifier: String,
-    tolerance: Option<String>,
-    categories: Vec<String>,
-    variables: Vec<Variable>,
-    /// `ModelStructure/Derivatives`: indices of the state derivatives.
-    derivatives: Vec<usize>,
-}
-
-fn attr(e: &BytesStart, key: &str) -> Option<String> {
-    e.try_get_attribute(key).unwrap_or_else(|err| panic!("{XML}: bad attribute {key}: {err}")).map(
-        |a| {
-            a.unescape_value()
-                .unwrap_or_else(|err| panic!("{XML}: bad value of {key}: {err}"))
-                .into_owned()
-        },
-    )
-}
-
-fn parse(text: &str) -> Description {
-    let mut reader = Reader::from_str(text);
-    let mut desc = Description::default();
-    let mut current: Option<Variable> = None;
-    let mut in_derivatives = false;
-    loop {
-        let event = reader
-            .read_event()
-            .unwrap_or_else(|e| panic!("{XML}: {e} at byte {}", reader.buffer_position()));
-        match event {
-            Event::Start(e) | Event::Empty(e) => match e.name().as_ref() {
-                b"fmiModelDescription" => desc.guid = attr(&e, "guid").expect("guid missing"),
-                b"CoSimulation" => {
-                    desc.model_identifier = attr(&e, "modelIdentifier").expect("modelIdentifier")
-                }
-                b"ModelExchange" => {
-                    let id = attr(&e, "modelIdentifier").expect("modelIdentifier");
-                    assert_eq!(id, "FibrePendulum", "{XML}: one binary serves ME and CS");
-                }
-                b"DefaultExperiment" => desc.tolerance = attr(&e, "tolerance"),
-                b"Category" => desc.categories.push(attr(&e, "name").expect("Category name")),
-                b"Derivatives" => in_derivatives = true,
-                b"Unknown" if in_derivatives => desc
-                    .derivatives
-                    .push(attr(&e, "index").expect("index").parse().expect("index is an integer")),
-                b"ScalarVariable" => {
-                    current = Some(Variable {
-                        name: attr(&e, "name").expect("variable name"),
-                        vr: attr(&e, "valueReference")
-                            .expect("valueReference")
-                            .parse()
-                            .expect("valueReference must be an unsigned integer"),
-                        causality: attr(&e, "causality").unwrap_or_else(|| "local".into()),
-                        variability: attr(&e, "variability").unwrap_or_else(|| "continuous".into()),
-                        ..Variable::default()
-                    })
-                }
-                kind @ (b"Real" | b"Integer" | b"Boolean") => {
-                    let v = current.as_mut().expect("type element outside ScalarVariable");
-                    v.kind = String::from_utf8(kind.to_vec()).unwrap();
-                    v.start = attr(&e, "start");
-                    v.min = attr(&e, "min");
-                    v.max = attr(&e, "max");
-                    v.nominal = attr(&e, "nominal");
-                    v.derivative = attr(&e, "derivative").map(|d| d.parse().expect("derivative"));
-                }
-                b"String" | b"Enumeration" => {
-                    panic!("{XML}: only Real, Integer, Boolean supported")
-                }
-                _ => {}
-            },
-            Event::End(e) if e.name().as_ref() == b"ScalarVariable" => {
-                desc.variables.push(current.take().expect("unbalanced ScalarVariable"));
-            }
-            Event::End(e) if e.name().as_ref() == b"Derivatives" => in_derivatives = false,
-            Event::Eof => break,
-            _ => {}
-        }
-    }
-    desc
-}
 
 // ---------------------------------------------------------------- completing the XML
 
@@ -440,110 +341,9 @@ fn complete(source: &str, n: usize) -> String {
     text.replace(placeholder, &structure)
 }
 
-// ---------------------------------------------------------------- the Rust view
-
-/// `fibre1.x[3]` -> `FIBRE1_X_3`, `der(phi)` -> `DER_PHI`.
-fn const_name(name: &str) -> String {
-    let mut s: String = name
-        .chars()
-        .map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_uppercase() } else { '_' })
-        .collect();
-    while s.ends_with('_') {
-        s.pop();
-    }
-    s
-}
-
-fn number(value: &Option<String>, kind: &str) -> String {
-    match value.as_deref() {
-        None => "None".into(),
-        Some("true") => "Some(1.0)".into(),
-        Some("false") => "Some(0.0)".into(),
-        Some(v) => {
-            let x: f64 = v.parse().unwrap_or_else(|_| panic!("{XML}: {kind} value {v:?}"));
-            format!("Some({x:?})")
-        }
-    }
-}
-
-fn pascal(s: &str) -> String {
-    let mut c = s.chars();
-    c.next().map(|f| f.to_ascii_uppercase().to_string() + c.as_str()).unwrap_or_default()
-}
-
-fn generate(desc: &Description, n: usize) -> String {
-    let mut out = String::new();
-    let w = &mut out;
-    writeln!(w, "/// `guid` of the model description.").unwrap();
-    writeln!(w, "pub const GUID: &str = {:?};", desc.guid).unwrap();
-    writeln!(w, "/// `modelIdentifier`: the binary's name.").unwrap();
-    writeln!(w, "pub const MODEL_IDENTIFIER: &str = {:?};", desc.model_identifier).unwrap();
-    writeln!(w, "/// Declared `LogCategories`.").unwrap();
-    writeln!(w, "pub const LOG_CATEGORIES: &[&str] = &{:?};", desc.categories).unwrap();
-    let tol: f64 = desc.tolerance.as_deref().expect("DefaultExperiment tolerance").parse().unwrap();
-    writeln!(w, "/// `DefaultExperiment` tolerance, used when the master defines none.").unwrap();
-    writeln!(w, "pub const DEFAULT_TOLERANCE: f64 = {tol:?};").unwrap();
-    writeln!(w, "/// `n_masses` of the described state layout (the build's start value).").unwrap();
-    writeln!(w, "pub const N_MASSES: usize = {n};").unwrap();
-    writeln!(w, "/// `numberOfEventIndicators`: one per fibre segment.").unwrap();
-    writeln!(w, "pub const NUMBER_OF_EVENT_INDICATORS: usize = {};", 2 * (n + 1)).unwrap();
-    writeln!(w, "/// Value references, one constant per variable.").unwrap();
-    writeln!(w, "pub mod vr {{").unwrap();
-    for v in &desc.variables {
-        writeln!(w, "    /// `{}`", v.name).unwrap();
-        writeln!(w, "    pub const {}: u32 = {};", const_name(&v.name), v.vr).unwrap();
-    }
-    writeln!(w, "}}").unwrap();
-    writeln!(w, "/// All model variables, in the order of the XML.").unwrap();
-    writeln!(w, "pub static VARIABLES: &[Variable] = &[").unwrap();
-    for v in &desc.variables {
-        writeln!(
-            w,
-            "    Variable {{ name: {:?}, vr: {}, kind: Kind::{}, causality: Causality::{}, \
-             variability: Variability::{}, start: {}, min: {}, max: {} }},",
-            v.name,
-            v.vr,
-            v.kind,
-            pascal(&v.causality),
-            pascal(&v.variability),
-            number(&v.start, "start"),
-            number(&v.min, "min"),
-            number(&v.max, "max"),
-        )
-        .unwrap();
-    }
-    writeln!(w, "];").unwrap();
-    writeln!(w, "/// The continuous states in the order of `ModelStructure/Derivatives`.").unwrap();
-    writeln!(w, "pub static CONTINUOUS_STATES: &[ContinuousState] = &[").unwrap();
-    for &d in &desc.derivatives {
-        let derivative = &desc.variables[d - 1];
-        let state = &desc.variables[derivative.derivative.expect("derivative attribute") - 1];
-        let nominal = number(&state.nominal, "nominal");
-        writeln!(
-            w,
-            "    ContinuousState {{ vr: {}, derivative_vr: {}, nominal: {} }},",
-            state.vr,
-            derivative.vr,
-            nominal.strip_prefix("Some(").map_or("1.0", |s| s.trim_end_matches(')'))
-        )
-        .unwrap();
-    }
-    writeln!(w, "];").unwrap();
-    out
-}
-
 fn check(desc: &Description, n: usize) {
-    let mut seen = std::collections::HashSet::new();
-    for v in &desc.variables {
-        assert!(!v.kind.is_empty(), "{XML}: variable {} has no type element", v.name);
-        assert!(
-            seen.insert((v.kind.clone(), v.vr)),
-            "{XML}: value reference {} used twice for {} variables",
-            v.vr,
-            v.kind
-        );
-    }
     assert_eq!(desc.derivatives.len(), 8 * n + 2, "one state derivative per state");
+    assert_eq!(desc.event_indicators, 2 * (n + 1), "one event indicator per segment");
 }
 
 fn main() {
@@ -564,10 +364,13 @@ fn main() {
         Err(_) => default_n,
     };
     let text = complete(&source, n);
-    let desc = parse(&text);
-    check(&desc, n);
     let out_dir = PathBuf::from(env::var_os("OUT_DIR").unwrap());
     fs::write(out_dir.join("modelDescription.xml"), &text).expect("cannot write the XML");
-    fs::write(out_dir.join("model_description.rs"), generate(&desc, n))
-        .expect("cannot write generated model description");
+    let desc = fmi_codegen::generate(&text, &out_dir);
+    check(&desc, n);
+    let layout = format!(
+        "/// `n_masses` of the described state layout (the build's start value).\n\
+         pub const N_MASSES: usize = {n};\n"
+    );
+    fs::write(out_dir.join("layout.rs"), layout).expect("cannot write layout.rs");
 }

@@ -8,6 +8,7 @@
 //! - generic core, independent of the FMI version: [`status`] (status codes and the rich
 //!   result of every model method), [`c_args`] (C arrays and strings as checked Rust values),
 //!   [`log_categories`] (the model's declared log categories and which are enabled),
+//!   [`model_description`] (the types of the variable table that `fmi-codegen` generates),
 //!   [`state_codec`] (the byte format and framing of serialized FMU states) and, behind the
 //!   `fault-injection` feature, [`fault_injection`];
 //! - [`fmi2`]: the FMI 2.0 front end: C types, the state-machine table, the logger callback,
@@ -24,5 +25,6 @@ pub mod c_args;
 pub mod fault_injection;
 pub mod fmi2;
 pub mod log_categories;
+pub mod model_description;
 pub mod state_codec;
 pub mod status;

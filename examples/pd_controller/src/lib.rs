@@ -98,9 +98,6 @@ impl PdLaw {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use controller::{Causality, GUID, LOG_CATEGORIES, VARIABLES};
-
-    const XML: &str = include_str!("../modelDescription.xml");
 
     #[test]
     fn law_opposes_the_deflection_and_saturates() {
@@ -110,31 +107,5 @@ mod tests {
         assert_eq!(law.command(0.01, 0.1), -(0.3 * 0.01 + 0.04 * 0.1));
         assert_eq!(law.command(1.0, 0.0), -0.05);
         assert_eq!(law.command(-1.0, -10.0), 0.05);
-    }
-
-    #[test]
-    fn the_model_description_declares_this_binary() {
-        assert!(XML.contains(&format!("guid=\"{GUID}\"")));
-        assert!(XML.contains("modelIdentifier=\"PdController\""));
-        for category in LOG_CATEGORIES {
-            assert!(XML.contains(&format!("<Category name=\"{category}\"")), "{category}");
-        }
-        for v in VARIABLES {
-            let causality = match v.causality {
-                Causality::Input => "input",
-                Causality::Output => "output",
-                Causality::Parameter => "parameter",
-            };
-            let declaration = format!(
-                "name=\"{}\" valueReference=\"{}\" causality=\"{causality}\"",
-                v.name, v.vr
-            );
-            assert!(XML.contains(&declaration), "{declaration}");
-            let tail = &XML[XML.find(&declaration).unwrap()..];
-            let real = &tail[..tail.find("</ScalarVariable>").unwrap()];
-            let declared = real.split("start=\"").nth(1).map(|s| s[..s.find('"').unwrap()].parse());
-            assert_eq!(declared, v.start.map(Ok), "{}: {real}", v.name);
-        }
-        assert_eq!(XML.matches("<ScalarVariable").count(), VARIABLES.len());
     }
 }
