@@ -1,6 +1,7 @@
-//! A hostile master's call order, through the C ABI: every exported instance
-//! function in every state, with the state machine table of
-//! `src/fmi2/state_machine.rs` as the oracle. A call the table forbids must
+//! A hostile master's call order, through the C ABI: every instance function
+//! in every state, with the state machine table of fmi-export
+//! (`fmi2/state_machine.rs`) as the oracle, for both FMUs (the pendulum and
+//! the PD controller, each test once per FMU). A call the table forbids must
 //! return fmi2Error, log exactly the table's message and change nothing; the
 //! instance must then still run normally. The error state is reached through
 //! a panic injected with the `fault-injection` feature:
@@ -10,8 +11,7 @@ mod abuse_support;
 mod common;
 
 use abuse_support::*;
-use common::{Slave, ERROR, OK};
-use fibre_pendulum::fmi2::exports::*;
+use common::{Fmu, Slave, ERROR, OK};
 use fibre_pendulum::fmi2::state_machine::{Call, Interface, ModelState};
 use std::collections::BTreeSet;
 use std::ptr::null_mut;
@@ -50,13 +50,40 @@ fn the_call_list_is_every_exported_function() {
     assert_eq!(exported_functions(), expected);
 }
 
+/// Runs the suite function `$name(fmu)` as one test per FMU.
+macro_rules! for_each_fmu {
+    ($($name:ident),* $(,)?) => {
+        $(
+            mod $name {
+                #[test]
+                fn pendulum() {
+                    super::$name(crate::common::pendulum());
+                }
+                #[test]
+                fn controller() {
+                    super::$name(crate::common::controller());
+                }
+            }
+        )*
+    };
+}
+
+for_each_fmu!(
+    every_call_in_every_state_follows_the_table,
+    a_null_instance_is_rejected_by_every_call,
+    double_terminate_is_rejected,
+    setup_experiment_twice_in_instantiated_takes_the_second,
+    reset_in_every_state_then_a_full_normal_run,
+    free_instance_in_every_state,
+);
+
 /// One cell of the table: `call` in `target`, checked against the oracle.
-fn check_cell(target: ModelState, call: Call) {
-    let mut s = reach(target);
+fn check_cell(fmu: &'static Fmu, target: ModelState, call: Call) {
+    let mut s = reach(fmu, target);
     let before = message_count(&s);
     let verdict = call.check(Interface::CoSimulation, target);
     // SAFETY: live instance; FreeInstance is handled below.
-    let status = unsafe { invoke(s.c, call) };
+    let status = unsafe { invoke(fmu, s.c, call) };
     let Some(status) = status else {
         s.c = null_mut(); // freed by the call: FreeInstance is allowed in every state
         assert!(verdict.is_ok(), "FreeInstance is allowed in {}", target.name());
@@ -78,72 +105,66 @@ fn check_cell(target: ModelState, call: Call) {
     assert_sound(&s);
 }
 
-#[test]
-fn every_call_in_every_state_follows_the_table() {
+fn every_call_in_every_state_follows_the_table(fmu: &'static Fmu) {
     let mut cases = 0;
-    for target in reachable_states() {
+    for target in reachable_states(fmu) {
         for call in ALL_CALLS {
-            check_cell(target, call);
+            check_cell(fmu, target, call);
             cases += 1;
         }
     }
     report("call x state cells", cases);
 }
 
-#[test]
-fn a_null_instance_is_rejected_by_every_call() {
+fn a_null_instance_is_rejected_by_every_call(fmu: &'static Fmu) {
     for call in ALL_CALLS {
         // SAFETY: NULL is a documented argument of every instance function.
-        let status = unsafe { invoke(null_mut(), call) };
+        let status = unsafe { invoke(fmu, null_mut(), call) };
         assert!(status.is_none_or(|s| s == ERROR), "{} on NULL: {status:?}", call.name());
     }
     report("NULL instance", ALL_CALLS.len());
 }
 
-#[test]
-fn double_terminate_is_rejected() {
-    let s = reach(ModelState::Terminated);
+fn double_terminate_is_rejected(fmu: &'static Fmu) {
+    let s = reach(fmu, ModelState::Terminated);
     let before = message_count(&s);
     // SAFETY: live instance.
-    let status = unsafe { fmi2Terminate(s.c) };
+    let status = unsafe { (fmu.api.fmi2Terminate)(s.c) };
     assert_rejected(&s, before, status, ERROR, &["fmi2Terminate", "state terminated"]);
     assert_sound(&s);
 }
 
-#[test]
-fn setup_experiment_twice_in_instantiated_takes_the_second() {
-    let s = Slave::new();
+fn setup_experiment_twice_in_instantiated_takes_the_second(fmu: &'static Fmu) {
+    let (s, api) = (Slave::of(fmu), &fmu.api);
     // SAFETY: live instance.
     unsafe {
-        assert_eq!(fmi2SetupExperiment(s.c, 1, 1e-4, 0.0, 1, 0.002), OK);
-        assert_eq!(fmi2SetupExperiment(s.c, 1, 1e-4, 0.0, 0, 0.0), OK, "allowed again");
-        assert_eq!(fmi2EnterInitializationMode(s.c), OK);
-        assert_eq!(fmi2ExitInitializationMode(s.c), OK);
+        assert_eq!((api.fmi2SetupExperiment)(s.c, 1, 1e-4, 0.0, 1, 0.002), OK);
+        assert_eq!((api.fmi2SetupExperiment)(s.c, 1, 1e-4, 0.0, 0, 0.0), OK, "allowed again");
+        assert_eq!((api.fmi2EnterInitializationMode)(s.c), OK);
+        assert_eq!((api.fmi2ExitInitializationMode)(s.c), OK);
     }
     s.run(1e-3, 5); // past the first call's stop time of 2 ms
     assert!(problems(&s).is_empty(), "{:?}", problems(&s));
 }
 
-#[test]
-fn reset_in_every_state_then_a_full_normal_run() {
-    let states = reachable_states();
+fn reset_in_every_state_then_a_full_normal_run(fmu: &'static Fmu) {
+    let states = reachable_states(fmu);
     for target in &states {
-        assert_sound(&reach(*target));
+        assert_sound(&reach(fmu, *target));
     }
     report("reset per state", states.len());
 }
 
-#[test]
-fn free_instance_in_every_state() {
-    let states = reachable_states();
+fn free_instance_in_every_state(fmu: &'static Fmu) {
+    let states = reachable_states(fmu);
     for target in &states {
-        let mut s = reach(*target);
+        let mut s = reach(fmu, *target);
         // SAFETY: live instance, freed once here.
-        unsafe { fmi2FreeInstance(s.c) };
+        unsafe { (fmu.api.fmi2FreeInstance)(s.c) };
         s.c = null_mut();
     }
     // SAFETY: NULL is allowed.
-    unsafe { fmi2FreeInstance(null_mut()) };
+    unsafe { (fmu.api.fmi2FreeInstance)(null_mut()) };
     report("free per state", states.len() + 1);
 }
 
@@ -153,20 +174,24 @@ fn free_instance_in_every_state() {
 mod fault_injection {
     use super::*;
     use fibre_pendulum::fmi2::types::FMI2_CO_SIMULATION;
-    use fibre_pendulum::model_description::GUID;
     use std::ffi::CString;
 
+    for_each_fmu!(
+        a_panic_in_do_step_is_an_error_then_reset_recovers,
+        a_panic_in_any_function_is_caught,
+        a_panic_in_instantiate_is_logged_then_null,
+    );
+
     /// The first state in which the table allows `call`.
-    fn allowed_state(call: Call) -> Option<ModelState> {
-        reachable_states()
+    fn allowed_state(fmu: &Fmu, call: Call) -> Option<ModelState> {
+        reachable_states(fmu)
             .into_iter()
             .filter(|s| *s != ModelState::Error)
             .find(|s| call.check(Interface::CoSimulation, *s).is_ok())
     }
 
-    #[test]
-    fn a_panic_in_do_step_is_an_error_then_reset_recovers() {
-        let s = slave_named(PANIC_IN_DO_STEP);
+    fn a_panic_in_do_step_is_an_error_then_reset_recovers(fmu: &'static Fmu) {
+        let s = slave_named(fmu, PANIC_IN_DO_STEP);
         s.init(1e-4);
         let before = message_count(&s);
         let status = s.step(0.0, 1e-3);
@@ -177,19 +202,18 @@ mod fault_injection {
         let before = message_count(&s);
         let status = s.step(0.0, 1e-3);
         assert_rejected(&s, before, status, ERROR, &["fmi2DoStep", "not allowed in state error"]);
-        assert!(s.get("phi").is_finite(), "values stay readable in the error state");
+        assert!(s.get(fmu.input).is_finite(), "values stay readable in the error state");
         assert_sound(&s);
     }
 
-    #[test]
-    fn a_panic_in_any_function_is_caught() {
+    fn a_panic_in_any_function_is_caught(fmu: &'static Fmu) {
         let mut cases = 0;
         for call in ALL_CALLS.into_iter().filter(|c| *c != Call::FreeInstance) {
-            let Some(target) = allowed_state(call) else { continue };
-            let s = reach_named(target, &format!("fault-injection:panic:{}", call.name()));
+            let Some(target) = allowed_state(fmu, call) else { continue };
+            let s = reach_named(fmu, target, &format!("fault-injection:panic:{}", call.name()));
             let before = message_count(&s);
             // SAFETY: live instance.
-            let status = unsafe { invoke(s.c, call) }.unwrap();
+            let status = unsafe { invoke(fmu, s.c, call) }.unwrap();
             let words = [call.name(), "internal error", "fault injection"];
             assert_rejected(&s, before, status, ERROR, &words);
             assert_eq!(state(&s), ModelState::Error, "{}", call.name());
@@ -199,15 +223,14 @@ mod fault_injection {
         report("panic per function", cases);
     }
 
-    #[test]
-    fn a_panic_in_instantiate_is_logged_then_null() {
+    fn a_panic_in_instantiate_is_logged_then_null(fmu: &'static Fmu) {
         let log = Box::new(common::Log::default());
         let cb = common::callbacks(&log);
         let name = CString::new("fault-injection:panic:fmi2Instantiate").unwrap();
-        let guid = CString::new(GUID).unwrap();
+        let guid = CString::new(fmu.guid).unwrap();
         // SAFETY: valid C strings and callbacks.
         let c = unsafe {
-            fmi2Instantiate(
+            (fmu.api.fmi2Instantiate)(
                 name.as_ptr(),
                 FMI2_CO_SIMULATION,
                 guid.as_ptr(),

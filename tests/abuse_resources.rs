@@ -9,11 +9,11 @@ mod abuse_support;
 mod common;
 
 use abuse_support::*;
-use common::{callbacks, Log, Slave, ERROR, OK};
+use common::{callbacks, pendulum, Fmu, Log, Slave, ERROR, OK};
 use fibre_pendulum::fmi2::exports::*;
 use fibre_pendulum::fmi2::instance::Instance;
 use fibre_pendulum::fmi2::types::*;
-use fibre_pendulum::model_description::GUID;
+use fibre_pendulum::model_description::{Causality, GUID};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::ffi::{c_char, c_void, CString};
 use std::path::PathBuf;
@@ -66,8 +66,20 @@ fn ptr(s: &Option<CString>) -> *const c_char {
     s.as_ref().map_or(null(), |s| s.as_ptr())
 }
 
-/// fmi2Instantiate with raw arguments: (component, log).
+/// The pendulum's fmi2Instantiate with raw arguments: (component, log).
 fn instantiate_raw(
+    name: Option<&[u8]>,
+    fmu_type: Fmi2Type,
+    guid: Option<&[u8]>,
+    resources: Option<&[u8]>,
+    logging_on: Fmi2Boolean,
+) -> (Fmi2Component, Box<Log>) {
+    instantiate_raw_in(pendulum(), name, fmu_type, guid, resources, logging_on)
+}
+
+/// fmi2Instantiate of `fmu` with raw arguments: (component, log).
+fn instantiate_raw_in(
+    fmu: &Fmu,
     name: Option<&[u8]>,
     fmu_type: Fmi2Type,
     guid: Option<&[u8]>,
@@ -77,9 +89,10 @@ fn instantiate_raw(
     let log = Box::new(Log::default());
     let cb = callbacks(&log);
     let (name, guid, resources) = (c_string(name), c_string(guid), c_string(resources));
+    let instantiate = fmu.api.fmi2Instantiate;
     // SAFETY: NULL or valid C strings; valid callbacks that outlive the instance.
     let c = unsafe {
-        fmi2Instantiate(ptr(&name), fmu_type, ptr(&guid), ptr(&resources), &cb, 0, logging_on)
+        instantiate(ptr(&name), fmu_type, ptr(&guid), ptr(&resources), &cb, 0, logging_on)
     };
     (c, log)
 }
@@ -102,8 +115,8 @@ fn assert_refused(args: (Fmi2Component, Box<Log>), words: &[&str]) {
 fn assert_works(args: (Fmi2Component, Box<Log>)) -> Slave {
     let (c, log) = args;
     assert!(!c.is_null(), "instantiated: {:?}", log.0.lock().unwrap());
-    let s = Slave { c, log };
-    assert_eq!(normal_run(&s), reference_outputs());
+    let s = Slave { c, log, fmu: pendulum() };
+    assert_eq!(normal_run(&s), reference_outputs(pendulum()));
     s
 }
 
@@ -208,10 +221,10 @@ fn callbacks_in_every_form() {
     // NULL logger: errors are dropped silently, everything else works.
     let log = Box::new(Log::default());
     let mut cb = CallbackFunctions { logger: None, ..callbacks(&log) };
-    let s = Slave { c: instantiate(&cb), log };
+    let s = Slave { c: instantiate(&cb), log, fmu: pendulum() };
     assert_eq!(s.set("k_v", f64::NAN), ERROR);
     assert_eq!(s.step(0.0, 1e-3), ERROR);
-    assert_eq!(normal_run(&s), reference_outputs());
+    assert_eq!(normal_run(&s), reference_outputs(pendulum()));
     drop(s);
     // Memory and stepFinished callbacks are never called (the FMU does not
     // use them: canNotUseMemoryManagementFunctions, synchronous fmi2DoStep).
@@ -222,8 +235,8 @@ fn callbacks_in_every_form() {
         step_finished: Some(counting_step_finished),
         ..callbacks(&log)
     };
-    let s = Slave { c: instantiate(&cb), log };
-    assert_eq!(normal_run(&s), reference_outputs());
+    let s = Slave { c: instantiate(&cb), log, fmu: pendulum() };
+    assert_eq!(normal_run(&s), reference_outputs(pendulum()));
     drop(s);
     assert_eq!(CALLBACK_CALLS.load(Ordering::SeqCst), 0);
     // visible and loggingOn with values other than 0/1.
@@ -279,12 +292,19 @@ fn sixty_four_instances_on_eight_threads_match_a_serial_run() {
     report("instances on threads", 64);
 }
 
-/// One instantiate/initialize/step/free cycle (and an error message).
+/// One instantiate/initialize/step/free cycle of the pendulum (and an error message).
 fn cycle() {
-    let s = Slave::new();
+    cycle_of(pendulum());
+}
+
+/// One instantiate/initialize/step/free cycle of `fmu` (and an error message: an output
+/// cannot be set).
+fn cycle_of(fmu: &'static Fmu) {
+    let s = Slave::of(fmu);
     s.init(1e-4);
     assert_eq!(s.step(0.0, 1e-3), OK);
-    assert_eq!(s.set("phi", 1.0), ERROR);
+    let output = fmu.variables.iter().find(|v| v.causality == Causality::Output).unwrap();
+    assert_eq!(s.set(output.name, 1.0), ERROR);
 }
 
 #[test]
@@ -432,29 +452,45 @@ fn two_hundred_dlopen_dlclose_cycles_unload_the_library() {
     report("dlopen/dlclose cycles", 200);
 }
 
+/// The C-boundary traffic of [`valgrind_workload`] for `fmu`.
+fn workload(fmu: &'static Fmu) {
+    for _ in 0..20 {
+        cycle_of(fmu);
+    }
+    let guid = Some(fmu.guid.as_bytes());
+    let _ = instantiate_raw_in(fmu, None, FMI2_CO_SIMULATION, guid, None, 0);
+    let _ = instantiate_raw_in(fmu, Some(b"\xff"), 7, Some(b"\xfe"), Some(b"\x80"), 1);
+    let s = Slave::of(fmu);
+    assert_eq!(s.set(fmu.input, f64::NAN), ERROR);
+    s.init(1e-4);
+    s.run(1e-3, 1);
+    if let Some(fail_step) = fmu.fail_step {
+        fail_step(&s);
+    }
+    let api = &fmu.api;
+    // SAFETY: live instance; NULL arrays with nvr = 0 and nvr = 1.
+    unsafe {
+        assert_eq!((api.fmi2GetReal)(s.c, null(), 0, null_mut()), OK);
+        assert_eq!((api.fmi2GetReal)(s.c, null(), 1, null_mut()), ERROR);
+        assert_eq!((api.fmi2Reset)(s.c), OK);
+    }
+    assert_eq!(normal_run(&s), reference_outputs(fmu));
+}
+
 /// What tests/valgrind.sh runs under memcheck: every kind of C-boundary
-/// traffic, briefly. Also an ordinary test.
+/// traffic, briefly, and one dlopen/dlclose of the built library. Also an
+/// ordinary test.
 #[test]
 fn valgrind_workload() {
     let _serial = serial();
-    for _ in 0..20 {
-        cycle();
-    }
-    let _ = instantiate_raw(None, FMI2_CO_SIMULATION, Some(GUID_BYTES), None, 0);
-    let _ = instantiate_raw(Some(b"\xff"), 7, Some(b"\xfe"), Some(b"\x80"), 1);
-    let s = Slave::new();
-    assert_eq!(s.set("x", f64::NAN), ERROR);
-    s.init(1e-4);
-    s.run(1e-3, 20);
-    assert_eq!(s.set("x", 1e300), OK);
-    assert_eq!(s.step(0.02, 1e-3), common::DISCARD);
-    // SAFETY: live instance; NULL arrays with nvr = 0 and nvr = 1.
-    unsafe {
-        assert_eq!(fmi2GetReal(s.c, null(), 0, null_mut()), OK);
-        assert_eq!(fmi2GetReal(s.c, null(), 1, null_mut()), ERROR);
-        assert_eq!(fmi2Reset(s.c), OK);
-    }
-    assert_eq!(normal_run(&s), reference_outputs());
-    drop(s);
+    workload(pendulum());
     dl_cycle(&shared_library());
+}
+
+/// [`valgrind_workload`] for the controller (in process: its cdylib is built
+/// by fmu-build, not by cargo test).
+#[test]
+fn valgrind_workload_controller() {
+    let _serial = serial();
+    workload(common::controller());
 }

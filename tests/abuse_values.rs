@@ -11,7 +11,7 @@ mod abuse_support;
 mod common;
 
 use abuse_support::*;
-use common::{Slave, DISCARD, ERROR, OK};
+use common::{pendulum, Fmu, Slave, DISCARD, ERROR, OK};
 use fibre_pendulum::fmi2::exports::*;
 use fibre_pendulum::fmi2::state_machine::ModelState;
 use fibre_pendulum::model_description::{Causality, Kind, Variability, Variable, VARIABLES};
@@ -60,47 +60,68 @@ fn call(s: &Slave, access: Access, vr: &[u32], nvr: usize, null_vr: bool, null_v
         or_null(b, null_value),
         or_null(st.as_mut_ptr(), null_value),
     );
+    let api = &s.fmu.api;
     // SAFETY: live instance; non-NULL arrays hold at least `nvr` (<= 4) elements.
     unsafe {
         match access {
-            Access::Get(Kind::Real) => fmi2GetReal(s.c, vr, nvr, r),
-            Access::Get(Kind::Integer) => fmi2GetInteger(s.c, vr, nvr, i),
-            Access::Get(Kind::Boolean) => fmi2GetBoolean(s.c, vr, nvr, b),
-            Access::GetString => fmi2GetString(s.c, vr, nvr, st),
-            Access::Set(Kind::Real) => fmi2SetReal(s.c, vr, nvr, r),
-            Access::Set(Kind::Integer) => fmi2SetInteger(s.c, vr, nvr, i),
-            Access::Set(Kind::Boolean) => fmi2SetBoolean(s.c, vr, nvr, b),
-            Access::SetString => fmi2SetString(s.c, vr, nvr, st),
+            Access::Get(Kind::Real) => (api.fmi2GetReal)(s.c, vr, nvr, r),
+            Access::Get(Kind::Integer) => (api.fmi2GetInteger)(s.c, vr, nvr, i),
+            Access::Get(Kind::Boolean) => (api.fmi2GetBoolean)(s.c, vr, nvr, b),
+            Access::GetString => (api.fmi2GetString)(s.c, vr, nvr, st),
+            Access::Set(Kind::Real) => (api.fmi2SetReal)(s.c, vr, nvr, r),
+            Access::Set(Kind::Integer) => (api.fmi2SetInteger)(s.c, vr, nvr, i),
+            Access::Set(Kind::Boolean) => (api.fmi2SetBoolean)(s.c, vr, nvr, b),
+            Access::SetString => (api.fmi2SetString)(s.c, vr, nvr, st),
         }
     }
 }
 
 /// A state in which the table allows `access`: initialization mode allows all.
-fn ready() -> Slave {
-    reach(ModelState::InitializationMode)
+fn ready(fmu: &'static Fmu) -> Slave {
+    reach(fmu, ModelState::InitializationMode)
 }
 
-/// A value reference of `access`'s type (any reference for strings: none exists).
-fn a_vr(access: Access) -> u32 {
+/// A value reference of `access`'s type (a parameter's; any reference for a
+/// type without variables).
+fn a_vr(fmu: &Fmu, access: Access) -> u32 {
     match access {
-        Access::Get(k) | Access::Set(k) => {
-            VARIABLES
-                .iter()
-                .find(|v| v.kind == k && v.causality == Causality::Parameter)
-                .unwrap()
-                .vr
-        }
+        Access::Get(k) | Access::Set(k) => (fmu.variables.iter())
+            .find(|v| v.kind == k && v.causality == Causality::Parameter)
+            .map_or(0, |v| v.vr),
         Access::GetString | Access::SetString => 0,
     }
 }
 
-#[test]
-fn nvr_zero_with_null_arrays_is_a_no_op_everywhere() {
+/// Runs the suite function `$name(fmu)` as one test per FMU.
+macro_rules! for_each_fmu {
+    ($($name:ident),* $(,)?) => {
+        $(
+            mod $name {
+                #[test]
+                fn pendulum() {
+                    super::$name(crate::common::pendulum());
+                }
+                #[test]
+                fn controller() {
+                    super::$name(crate::common::controller());
+                }
+            }
+        )*
+    };
+}
+
+for_each_fmu!(
+    nvr_zero_with_null_arrays_is_a_no_op_everywhere,
+    null_arrays_with_nvr_positive_are_errors,
+    non_finite_values_are_refused_with_the_variable_named,
+);
+
+fn nvr_zero_with_null_arrays_is_a_no_op_everywhere(fmu: &'static Fmu) {
     let mut cases = 0;
     for target in
         [ModelState::Instantiated, ModelState::InitializationMode, ModelState::StepComplete]
     {
-        let s = reach(target);
+        let s = reach(fmu, target);
         for access in ACCESSES {
             if matches!(access, Access::Get(_) | Access::GetString)
                 && target == ModelState::Instantiated
@@ -112,23 +133,23 @@ fn nvr_zero_with_null_arrays_is_a_no_op_everywhere() {
             assert!(messages_since(&s, before).is_empty(), "{access:?}");
             cases += 1;
         }
+        let set_debug_logging = fmu.api.fmi2SetDebugLogging;
         // SAFETY: live instance; no categories.
-        assert_eq!(unsafe { fmi2SetDebugLogging(s.c, 1, 0, null()) }, OK);
+        assert_eq!(unsafe { set_debug_logging(s.c, 1, 0, null()) }, OK);
         // SAFETY: live instance.
-        assert_eq!(unsafe { fmi2SetDebugLogging(s.c, 0, 0, null()) }, OK);
+        assert_eq!(unsafe { set_debug_logging(s.c, 0, 0, null()) }, OK);
         assert_sound(&s);
         cases += 2;
     }
     report("nvr = 0 with NULL", cases);
 }
 
-#[test]
-fn null_arrays_with_nvr_positive_are_errors() {
+fn null_arrays_with_nvr_positive_are_errors(fmu: &'static Fmu) {
     let mut cases = 0;
     for access in ACCESSES {
         for (null_vr, null_value) in [(true, false), (false, true), (true, true)] {
-            let s = ready();
-            let vr = [a_vr(access)];
+            let s = ready(fmu);
+            let vr = [a_vr(fmu, access)];
             let before = message_count(&s);
             let status = call(&s, access, &vr, 1, null_vr, null_value);
             let string = matches!(access, Access::GetString | Access::SetString);
@@ -144,12 +165,35 @@ fn null_arrays_with_nvr_positive_are_errors() {
         }
     }
     // fmi2SetDebugLogging with NULL categories but nCategories > 0.
-    let s = ready();
+    let s = ready(fmu);
     let before = message_count(&s);
     // SAFETY: live instance; NULL array (the case under test).
-    let status = unsafe { fmi2SetDebugLogging(s.c, 1, 2, null()) };
+    let status = unsafe { (fmu.api.fmi2SetDebugLogging)(s.c, 1, 2, null()) };
     assert_rejected(&s, before, status, ERROR, &["categories is NULL"]);
     report("NULL with nvr > 0", cases + 1);
+}
+
+/// NaN and ±Inf for every Real input and parameter, in every state the table
+/// allows setting it in: fmi2Error, one message naming the variable, nothing
+/// changed (the FMU then runs normally).
+fn non_finite_values_are_refused_with_the_variable_named(fmu: &'static Fmu) {
+    let mut cases = 0;
+    let real_settable = settable(fmu).filter(|v| v.kind == Kind::Real);
+    for v in real_settable {
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            for target in [ModelState::Instantiated, ModelState::InitializationMode] {
+                let s = reach(fmu, target);
+                let before = message_count(&s);
+                // SAFETY: live instance, one-element arrays.
+                let status = unsafe { (fmu.api.fmi2SetReal)(s.c, &v.vr, 1, &bad) };
+                assert_rejected(&s, before, status, ERROR, &[v.name, "finite"]);
+                assert_eq!(state(&s), target);
+                assert_sound(&s);
+                cases += 1;
+            }
+        }
+    }
+    report("non-finite values, both FMUs", cases);
 }
 
 /// References that are not of `kind`: unknown ones and those of other types.
@@ -172,11 +216,11 @@ fn unknown_and_foreign_value_references_are_refused_per_type() {
             Access::Get(k) | Access::Set(k) => (Some(k), k.name()),
             Access::GetString | Access::SetString => (None, "String"),
         };
-        let s = ready();
+        let s = ready(pendulum());
         for r in foreign_references(kind) {
             let before = message_count(&s);
             // A known reference first (none for strings): nothing is applied either.
-            let refs: &[u32] = if kind.is_some() { &[a_vr(access), r] } else { &[r] };
+            let refs: &[u32] = if kind.is_some() { &[a_vr(pendulum(), access), r] } else { &[r] };
             let status = call(&s, access, refs, refs.len(), false, false);
             let reference = format!("value reference {r} is not a");
             assert_rejected(&s, before, status, ERROR, &[&reference, type_name]);
@@ -191,7 +235,7 @@ fn unknown_and_foreign_value_references_are_refused_per_type() {
 /// Every settable variable still has its start value.
 #[track_caller]
 fn assert_start_values(s: &Slave) {
-    for v in settable() {
+    for v in settable(pendulum()) {
         assert_eq!(get_any(s, v), v.start, "{} keeps its start value", v.name);
     }
 }
@@ -209,7 +253,7 @@ fn outputs_and_calculated_parameters_cannot_be_set() {
         .filter(|v| matches!(v.causality, Causality::Output | Causality::CalculatedParameter));
     for v in computed {
         for target in [ModelState::InitializationMode, ModelState::StepComplete] {
-            let s = reach(target);
+            let s = reach(pendulum(), target);
             let old = get_any(&s, v).unwrap();
             let before = message_count(&s);
             let status = set_any(&s, v, 0.5);
@@ -224,8 +268,8 @@ fn outputs_and_calculated_parameters_cannot_be_set() {
 #[test]
 fn fixed_parameters_cannot_be_set_after_initialization() {
     let mut cases = 0;
-    let s = reach(ModelState::StepComplete);
-    for v in settable() {
+    let s = reach(pendulum(), ModelState::StepComplete);
+    for v in settable(pendulum()) {
         let old = get_any(&s, v).unwrap();
         let before = message_count(&s);
         let status = set_any(&s, v, old);
@@ -244,7 +288,7 @@ fn fixed_parameters_cannot_be_set_after_initialization() {
 
 /// Real inputs and parameters.
 fn real_settable() -> impl Iterator<Item = &'static Variable> {
-    settable().filter(|v| v.kind == Kind::Real)
+    settable(pendulum()).filter(|v| v.kind == Kind::Real)
 }
 
 /// Where a value of `v` is set: before initialization for fixed parameters,
@@ -260,7 +304,7 @@ fn setting_states(v: &Variable) -> Vec<ModelState> {
 /// Sets `v = value` in `target` and expects a rejection naming `v` and
 /// `words`; the previous value must stay in force.
 fn expect_rejected(target: ModelState, v: &Variable, value: f64, words: &[&str]) {
-    let s = reach(target);
+    let s = reach(pendulum(), target);
     let before = message_count(&s);
     let status = set_any(&s, v, value);
     let mut all = vec![v.name];
@@ -364,7 +408,7 @@ fn inconsistent_parameter_sets_are_refused_at_initialization() {
     ];
     for (values, words) in cases {
         for in_init_mode in [false, true] {
-            let s = if in_init_mode { ready() } else { Slave::new() };
+            let s = if in_init_mode { ready(pendulum()) } else { Slave::new() };
             for (name, value) in *values {
                 assert_eq!(s.set_any(name, *value), OK, "{name} alone is in range");
             }
@@ -431,7 +475,7 @@ const EXTREMES: [f64; 6] = [5e-324, -5e-324, 2.2250738585072014e-308, 1e300, -1e
 /// One extreme value of `v` set in `target`, then a short run.
 fn try_extreme(v: &Variable, value: f64, target: ModelState, outcomes: &mut Outcomes) {
     let label = format!("{} = {value:e} in {}", v.name, target.name());
-    let s = reach(target);
+    let s = reach(pendulum(), target);
     let before = message_count(&s);
     let status = set_any(&s, v, value);
     if status != OK {

@@ -6,9 +6,8 @@ mod abuse_support;
 mod common;
 
 use abuse_support::{invoke, message_count, messages_since, state};
-use common::{vr, Slave, ERROR, OK, WARNING};
+use common::{pendulum, vr, Slave, ERROR, OK, WARNING};
 use fibre_pendulum::fmi2::exports::*;
-
 use fibre_pendulum::fmi2::state_machine::{Call, Interface, ModelState};
 use fibre_pendulum::fmi2::types::*;
 use fibre_pendulum::model_description::{
@@ -60,7 +59,7 @@ fn every_call_in_every_model_exchange_state_follows_the_table() {
             let mut s = reach(target);
             let before = message_count(&s);
             // SAFETY: live instance; FreeInstance frees it.
-            let Some(status) = (unsafe { invoke(s.c, call) }) else {
+            let Some(status) = (unsafe { invoke(pendulum(), s.c, call) }) else {
                 s.c = std::ptr::null_mut();
                 continue;
             };

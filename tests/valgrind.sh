@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Runs the C-boundary workload of tests/abuse_resources.rs (the test
-# `valgrind_workload`: instantiate/free cycles, refused instantiations with
-# NULL and non-UTF-8 arguments, rejected calls, a discarded step, reset, a
-# normal run, one dlopen/dlclose of the built library) under valgrind
+# Runs the C-boundary workload of tests/abuse_resources.rs for both FMUs (the
+# tests `valgrind_workload` and `valgrind_workload_controller`: instantiate/free
+# cycles, refused instantiations with NULL and non-UTF-8 arguments, rejected
+# calls, a discarded step, reset, a normal run, one dlopen/dlclose of the
+# pendulum's built library) under valgrind
 # memcheck. Fails on any memcheck error or definite/indirect leak, except the
 # known defects listed (with their fix) in tests/valgrind.supp.
 # Skips (exit 0) when valgrind is not installed. Uses $CARGO_TARGET_DIR if set.
@@ -32,7 +33,8 @@ status=0
 valgrind --tool=memcheck --error-exitcode=97 --leak-check=full --keep-debuginfo=yes \
     --suppressions="$ROOT/tests/valgrind.supp" \
     --errors-for-leak-kinds=definite,indirect --show-leak-kinds=definite,indirect \
-    --log-file="$LOG" "$BIN" --exact valgrind_workload --test-threads=1 || status=$?
+    --log-file="$LOG" "$BIN" --exact valgrind_workload valgrind_workload_controller \
+    --test-threads=1 || status=$?
 grep -E "ERROR SUMMARY|definitely lost|indirectly lost|possibly lost|All heap blocks" "$LOG" || true
 if [ "$status" -ne 0 ]; then
     cat "$LOG" >&2

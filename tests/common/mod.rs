@@ -1,11 +1,16 @@
-//! A minimal FMI 2.0 master for the integration tests: it drives the
-//! library's exported C functions exactly as an importer does (raw pointers,
-//! C callbacks) and records every log message.
+//! A minimal FMI 2.0 master for the integration tests: it drives an FMU's
+//! C functions exactly as an importer does (raw pointers, C callbacks) and
+//! records every log message. The FMU under test is a [`Fmu`]: the pendulum
+//! (the default) or the PD controller, both through `fmi_export`'s generic C
+//! functions, so one test binary drives both.
 #![allow(dead_code)]
 
-use fibre_pendulum::fmi2::exports::*;
+pub mod fmus;
+
 use fibre_pendulum::fmi2::types::*;
-use fibre_pendulum::model_description::{Kind, GUID, VARIABLES};
+use fibre_pendulum::model_description::Kind;
+#[allow(unused_imports)]
+pub use fmus::{controller, pendulum, Fmu};
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::sync::Mutex;
 
@@ -62,35 +67,58 @@ pub fn callbacks(log: &Log) -> CallbackFunctions {
     }
 }
 
-/// Value reference of the Real variable `name`.
+/// Value reference of the pendulum's variable `name`.
 pub fn vr(name: &str) -> u32 {
-    VARIABLES.iter().find(|v| v.name == name).unwrap_or_else(|| panic!("no {name}")).vr
+    pendulum().vr(name)
 }
 
 /// One instance with its log.
 pub struct Slave {
     pub c: Fmi2Component,
     pub log: Box<Log>,
+    pub fmu: &'static Fmu,
 }
 
 impl Slave {
-    /// Instantiates a Co-Simulation slave with the right GUID.
+    /// Instantiates a pendulum Co-Simulation slave with the right GUID.
     pub fn new() -> Self {
-        Self::instantiate(GUID, FMI2_CO_SIMULATION).expect("instantiation")
+        Self::of(pendulum())
     }
 
+    /// Instantiates a Co-Simulation slave of `fmu` with the right GUID.
+    pub fn of(fmu: &'static Fmu) -> Self {
+        Self::instantiate_in(fmu, fmu.guid, FMI2_CO_SIMULATION).expect("instantiation")
+    }
+
+    /// A pendulum instance with this GUID and type.
     pub fn instantiate(guid: &str, fmu_type: Fmi2Type) -> Result<Self, Box<Log>> {
+        Self::instantiate_in(pendulum(), guid, fmu_type)
+    }
+
+    pub fn instantiate_in(
+        fmu: &'static Fmu,
+        guid: &str,
+        fmu_type: Fmi2Type,
+    ) -> Result<Self, Box<Log>> {
         let log = Box::new(Log::default());
         let cb = callbacks(&log);
         let (name, guid) = (CString::new("test").unwrap(), CString::new(guid).unwrap());
         // SAFETY: valid C strings and callbacks that outlive the instance (the Box).
         let c = unsafe {
-            fmi2Instantiate(name.as_ptr(), fmu_type, guid.as_ptr(), std::ptr::null(), &cb, 0, 0)
+            (fmu.api.fmi2Instantiate)(
+                name.as_ptr(),
+                fmu_type,
+                guid.as_ptr(),
+                std::ptr::null(),
+                &cb,
+                0,
+                0,
+            )
         };
         if c.is_null() {
             Err(log)
         } else {
-            Ok(Self { c, log })
+            Ok(Self { c, log, fmu })
         }
     }
 
@@ -98,26 +126,27 @@ impl Slave {
     pub fn init(&self, tolerance: f64) {
         // SAFETY: live instance.
         unsafe {
-            assert_eq!(fmi2SetupExperiment(self.c, 1, tolerance, 0.0, 0, 0.0), OK);
-            assert_eq!(fmi2EnterInitializationMode(self.c), OK);
-            assert_eq!(fmi2ExitInitializationMode(self.c), OK);
+            let api = &self.fmu.api;
+            assert_eq!((api.fmi2SetupExperiment)(self.c, 1, tolerance, 0.0, 0, 0.0), OK);
+            assert_eq!((api.fmi2EnterInitializationMode)(self.c), OK);
+            assert_eq!((api.fmi2ExitInitializationMode)(self.c), OK);
         }
     }
 
     pub fn set(&self, name: &str, value: f64) -> Fmi2Status {
         // SAFETY: live instance, one-element arrays.
-        unsafe { fmi2SetReal(self.c, &vr(name), 1, &value) }
+        unsafe { (self.fmu.api.fmi2SetReal)(self.c, &self.fmu.vr(name), 1, &value) }
     }
 
     /// Sets a parameter or input of any type from an `f64`.
     pub fn set_any(&self, name: &str, value: f64) -> Fmi2Status {
-        let v = VARIABLES.iter().find(|v| v.name == name).unwrap_or_else(|| panic!("no {name}"));
+        let (v, api) = (self.fmu.variable(name), &self.fmu.api);
         // SAFETY: live instance, one-element arrays.
         unsafe {
             match v.kind {
-                Kind::Real => fmi2SetReal(self.c, &v.vr, 1, &value),
-                Kind::Integer => fmi2SetInteger(self.c, &v.vr, 1, &(value as Fmi2Integer)),
-                Kind::Boolean => fmi2SetBoolean(self.c, &v.vr, 1, &(value as Fmi2Boolean)),
+                Kind::Real => (api.fmi2SetReal)(self.c, &v.vr, 1, &value),
+                Kind::Integer => (api.fmi2SetInteger)(self.c, &v.vr, 1, &(value as Fmi2Integer)),
+                Kind::Boolean => (api.fmi2SetBoolean)(self.c, &v.vr, 1, &(value as Fmi2Boolean)),
             }
         }
     }
@@ -125,13 +154,14 @@ impl Slave {
     pub fn get(&self, name: &str) -> f64 {
         let mut value = f64::NAN;
         // SAFETY: live instance, one-element arrays.
-        assert_eq!(unsafe { fmi2GetReal(self.c, &vr(name), 1, &mut value) }, OK, "get {name}");
+        let (api, vr) = (&self.fmu.api, self.fmu.vr(name));
+        assert_eq!(unsafe { (api.fmi2GetReal)(self.c, &vr, 1, &mut value) }, OK, "get {name}");
         value
     }
 
     pub fn step(&self, t: f64, h: f64) -> Fmi2Status {
         // SAFETY: live instance.
-        unsafe { fmi2DoStep(self.c, t, h, 1) }
+        unsafe { (self.fmu.api.fmi2DoStep)(self.c, t, h, 1) }
     }
 
     /// Steps from 0 to `n * h` with communication step `h`, asserting fmi2OK.
@@ -155,6 +185,6 @@ impl Slave {
 impl Drop for Slave {
     fn drop(&mut self) {
         // SAFETY: the instance is freed once, here.
-        unsafe { fmi2FreeInstance(self.c) }
+        unsafe { (self.fmu.api.fmi2FreeInstance)(self.c) }
     }
 }

@@ -1,4 +1,5 @@
-//! [`export_fmi2!`](crate::export_fmi2): the `#[no_mangle]` FMI 2.0 functions of one model.
+//! [`export_fmi2!`](crate::export_fmi2): the `#[no_mangle]` FMI 2.0 functions of one model,
+//! and the one list of the signatures of the generic functions it forwards to.
 
 /// Exports the FMI 2.0 C API for the model type `$model` (a [`crate::fmi2::Model`]): one
 /// `#[no_mangle] extern "C"` function per FMI 2.0 function, each forwarding to the generic
@@ -19,7 +20,39 @@ macro_rules! export_fmi2 {
             $crate::fmi2::c_api::fmi2GetVersion()
         }
 
-        $crate::__export_fmi2_functions! { $model;
+        $crate::__fmi2_signatures! { $crate::__export_fmi2_functions; $model }
+    };
+}
+
+/// The generic half of [`export_fmi2!`](crate::export_fmi2): one forwarding function per
+/// signature.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __export_fmi2_functions {
+    ($model:ty; $($name:ident($($arg:ident: $ty:ty),*) -> $ret:ty;)*) => {
+        $(
+            #[doc = concat!("`", stringify!($name), "`: see [`", stringify!($crate), "::fmi2::c_api`].")]
+            ///
+            /// # Safety
+            /// The FMI 2.0 contract of the function.
+            #[no_mangle]
+            pub unsafe extern "C" fn $name($($arg: $ty),*) -> $ret {
+                // SAFETY: forwarded FMI 2.0 contract.
+                unsafe { $crate::fmi2::c_api::$name::<$model>($($arg),*) }
+            }
+        )*
+    };
+}
+
+/// Calls `$callback! { $model; name(arg: type, ...) -> type; ... }` with the signature of
+/// every generic function of [`crate::fmi2::c_api`] (all FMI 2.0 functions but
+/// `fmi2GetTypesPlatform` and `fmi2GetVersion`): the one list that the exports and
+/// [`crate::fmi2::c_api::Api`] are made from.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi2_signatures {
+    ($callback:path; $model:ty) => {
+        $callback! { $model;
             fmi2Instantiate(instance_name: $crate::fmi2::types::Fmi2String, fmu_type: $crate::fmi2::types::Fmi2Type, fmu_guid: $crate::fmi2::types::Fmi2String, fmu_resource_location: $crate::fmi2::types::Fmi2String, functions: *const $crate::fmi2::types::CallbackFunctions, visible: $crate::fmi2::types::Fmi2Boolean, logging_on: $crate::fmi2::types::Fmi2Boolean) -> $crate::fmi2::types::Fmi2Component;
             fmi2FreeInstance(c: $crate::fmi2::types::Fmi2Component) -> ();
             fmi2SetDebugLogging(c: $crate::fmi2::types::Fmi2Component, logging_on: $crate::fmi2::types::Fmi2Boolean, n_categories: usize, categories: *const $crate::fmi2::types::Fmi2String) -> $crate::fmi2::types::Fmi2Status;
@@ -63,25 +96,5 @@ macro_rules! export_fmi2 {
             fmi2GetContinuousStates(c: $crate::fmi2::types::Fmi2Component, x: *mut $crate::fmi2::types::Fmi2Real, nx: usize) -> $crate::fmi2::types::Fmi2Status;
             fmi2GetNominalsOfContinuousStates(c: $crate::fmi2::types::Fmi2Component, x_nominal: *mut $crate::fmi2::types::Fmi2Real, nx: usize) -> $crate::fmi2::types::Fmi2Status;
         }
-    };
-}
-
-/// The generic half of [`export_fmi2!`](crate::export_fmi2): one forwarding function per
-/// signature.
-#[doc(hidden)]
-#[macro_export]
-macro_rules! __export_fmi2_functions {
-    ($model:ty; $($name:ident($($arg:ident: $ty:ty),*) -> $ret:ty;)*) => {
-        $(
-            #[doc = concat!("`", stringify!($name), "`: see [`", stringify!($crate), "::fmi2::c_api`].")]
-            ///
-            /// # Safety
-            /// The FMI 2.0 contract of the function.
-            #[no_mangle]
-            pub unsafe extern "C" fn $name($($arg: $ty),*) -> $ret {
-                // SAFETY: forwarded FMI 2.0 contract.
-                unsafe { $crate::fmi2::c_api::$name::<$model>($($arg),*) }
-            }
-        )*
     };
 }

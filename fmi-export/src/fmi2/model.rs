@@ -42,15 +42,16 @@ impl Context<'_> {
     }
 }
 
-/// `Err` for the value references `vrs` of a type the model has no variable of.
-pub fn no_variables_of<T>(kind: &str, vrs: &[u32]) -> FmiResult<T> {
+/// `Err` for the value references `vrs` of a type the model has no variable of (`Ok` for
+/// none: `nvr = 0` is a valid call).
+pub fn no_variables_of(kind: &str, vrs: &[u32]) -> FmiResult {
     let article = if kind.starts_with(['I', 'E']) { "an" } else { "a" };
-    Err(FmiError::error(match vrs.first() {
-        Some(r) => {
-            format!("value reference {r} is not {article} {kind} variable: this FMU has none")
-        }
-        None => unreachable!("called for a non-empty list only"),
-    }))
+    match vrs.first() {
+        None => Ok(()),
+        Some(r) => Err(FmiError::error(format!(
+            "value reference {r} is not {article} {kind} variable: this FMU has none"
+        ))),
+    }
 }
 
 /// An FMI 2.0 model. `Clone` is its FMU state (`fmi2GetFMUstate` keeps a clone).
