@@ -30,8 +30,33 @@ fn env_or(name: &str, default: u64) -> u64 {
     std::env::var(name).ok().and_then(|v| v.parse().ok()).unwrap_or(default)
 }
 
+/// The controller as a target of the sequences.
+fn controller() -> &'static sequence::Target {
+    use fmi_export::fmi2::instance::Instance;
+    use pd_controller::controller::{model_description as md, PdController};
+    static TARGET: std::sync::OnceLock<sequence::Target> = std::sync::OnceLock::new();
+    TARGET.get_or_init(|| sequence::Target {
+        api: fmi_export::fmi2::c_api::Api::of::<PdController>(),
+        guid: md::GUID,
+        variables: md::VARIABLES,
+        log_categories: md::LOG_CATEGORIES,
+        // SAFETY: `c` is a live controller instance by the field's contract.
+        state: |c| unsafe { Instance::<PdController>::from_component(c) }.expect("live").state,
+        model_exchange: false,
+    })
+}
+
 #[test]
 fn random_call_sequences_keep_the_oracle() {
+    sequences(sequence::Target::pendulum());
+}
+
+#[test]
+fn random_call_sequences_keep_the_oracle_controller() {
+    sequences(controller());
+}
+
+fn sequences(target: &'static sequence::Target) {
     let (count, seed) = (env_or("ABUSE_SEQUENCES", 3000), env_or("ABUSE_SEED", 1));
     let mut prng = Prng(seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1);
     let mut total = sequence::Stats::default();
@@ -41,7 +66,7 @@ fn random_call_sequences_keep_the_oracle() {
         let len = 16 + (prng.next() % 1024) as usize;
         let data = prng.bytes(len);
         let t = Instant::now();
-        total += sequence::run(&data);
+        total += sequence::run_on(target, &data);
         let took = t.elapsed();
         assert!(took < Duration::from_secs(60), "sequence {i} (seed {seed}) hung: {took:?}");
         slowest = slowest.max((took, i));

@@ -12,11 +12,12 @@
 //! with fmi2OK are never NaN; a discarded step sets fmi2Terminated.
 #![allow(dead_code)]
 
-use fibre_pendulum::fmi2::exports::*;
+use fibre_pendulum::fmi2::c_api::Api;
 use fibre_pendulum::fmi2::instance::Instance;
 use fibre_pendulum::fmi2::state_machine::{Call, Interface, ModelState};
 use fibre_pendulum::fmi2::types::*;
-use fibre_pendulum::model_description::{GUID, LOG_CATEGORIES, VARIABLES};
+use fibre_pendulum::fmi2::Pendulum;
+use fibre_pendulum::model_description::{self as md, Variable};
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::ptr::{null, null_mut};
 use std::sync::Mutex;
@@ -45,10 +46,39 @@ impl std::ops::AddAssign for Stats {
     }
 }
 
+/// An FMU under test: its C functions (fmi-export's generic ones for its model), its
+/// interface and the oracle's view of an instance's state.
+pub struct Target {
+    pub api: Api,
+    pub guid: &'static str,
+    pub variables: &'static [Variable],
+    pub log_categories: &'static [&'static str],
+    /// The state of a live instance (the C API has no call for it).
+    pub state: unsafe fn(Fmi2Component) -> ModelState,
+    pub model_exchange: bool,
+}
+
+impl Target {
+    /// FibrePendulum.
+    pub fn pendulum() -> &'static Target {
+        static TARGET: std::sync::OnceLock<Target> = std::sync::OnceLock::new();
+        TARGET.get_or_init(|| Target {
+            api: Api::of::<Pendulum>(),
+            guid: md::GUID,
+            variables: md::VARIABLES,
+            log_categories: md::LOG_CATEGORIES,
+            // SAFETY: `c` is a live pendulum instance by the field's contract.
+            state: |c| unsafe { (*c.cast::<Instance>()).state },
+            model_exchange: true,
+        })
+    }
+}
+
 /// The bytes, read as decisions; zeros once exhausted.
 struct Input<'a> {
     data: &'a [u8],
     pos: usize,
+    target: &'static Target,
 }
 
 impl Input<'_> {
@@ -145,6 +175,7 @@ fn logger() -> CallbackLogger {
 
 /// One live instance and what the oracle expects of it.
 struct Slot {
+    target: &'static Target,
     c: Fmi2Component,
     log: Box<Recorder>,
     logged: bool,
@@ -154,8 +185,8 @@ struct Slot {
 
 impl Slot {
     fn state(&self) -> ModelState {
-        // SAFETY: `c` is a live instance created by fmi2Instantiate.
-        unsafe { (*self.c.cast::<Instance>()).state }
+        // SAFETY: `c` is a live instance created by the target's fmi2Instantiate.
+        unsafe { (self.target.state)(self.c) }
     }
 
     fn last_message(&self) -> Option<(Fmi2Status, String)> {
@@ -171,17 +202,23 @@ impl Slot {
         let mut t = 0.0;
         if self.expected == ModelState::StepComplete {
             // SAFETY: live instance, valid out pointer.
-            let status = unsafe { fmi2GetRealStatus(self.c, FMI2_LAST_SUCCESSFUL_TIME, &mut t) };
+            let get_real_status = self.target.api.fmi2GetRealStatus;
+            let status = unsafe { get_real_status(self.c, FMI2_LAST_SUCCESSFUL_TIME, &mut t) };
             assert_eq!(status, OK);
         }
         t
     }
 }
 
-/// A random sequence: decodes and runs calls until the bytes run out, then
-/// frees every instance.
+/// A random sequence on FibrePendulum ([`run_on`]).
 pub fn run(data: &[u8]) -> Stats {
-    let mut input = Input { data, pos: 0 };
+    run_on(Target::pendulum(), data)
+}
+
+/// A random sequence on `target`: decodes and runs calls until the bytes run
+/// out, then frees every instance.
+pub fn run_on(target: &'static Target, data: &[u8]) -> Stats {
+    let mut input = Input { data, pos: 0, target };
     let mut slots: Vec<Slot> = Vec::new();
     let mut stats = Stats::default();
     while !input.exhausted() {
@@ -189,7 +226,7 @@ pub fn run(data: &[u8]) -> Stats {
     }
     for slot in slots {
         // SAFETY: live instance, freed once.
-        unsafe { fmi2FreeInstance(slot.c) };
+        unsafe { (input.target.api.fmi2FreeInstance)(slot.c) };
     }
     stats
 }
@@ -206,14 +243,14 @@ fn step(input: &mut Input, slots: &mut Vec<Slot>, stats: &mut Stats) {
     if op == 1 {
         let slot = slots.swap_remove(index);
         // SAFETY: live instance, freed once.
-        unsafe { fmi2FreeInstance(slot.c) };
+        unsafe { (input.target.api.fmi2FreeInstance)(slot.c) };
         return;
     }
     if op == 2 {
         // SAFETY: NULL is allowed for every instance function.
         let status = unsafe {
-            fmi2FreeInstance(null_mut());
-            fmi2DoStep(null_mut(), 0.0, 1e-3, 1)
+            (input.target.api.fmi2FreeInstance)(null_mut());
+            (input.target.api.fmi2DoStep)(null_mut(), 0.0, 1e-3, 1)
         };
         assert_eq!(status, ERROR);
         return;
@@ -232,7 +269,7 @@ fn instantiate(input: &mut Input, slots: &mut Vec<Slot>, stats: &mut Stats) {
     let names: [Option<&[u8]>; 6] =
         [Some(b"fuzz"), Some(b""), None, Some(b"\xff\xfe"), Some(b"%s%n"), Some(b"i")];
     let guids: [Option<&[u8]>; 4] =
-        [Some(GUID.as_bytes()), None, Some(b"{}"), Some(GUID.as_bytes())];
+        [Some(input.target.guid.as_bytes()), None, Some(b"{}"), Some(input.target.guid.as_bytes())];
     let resources: [Option<&[u8]>; 4] =
         [None, Some(b"file:///tmp/x"), Some(b"file:/x%20y/"), Some(b"")];
     let (name, guid, res) = (input.pick(&names), input.pick(&guids), input.pick(&resources));
@@ -252,10 +289,13 @@ fn instantiate(input: &mut Input, slots: &mut Vec<Slot>, stats: &mut Stats) {
     let p = |i: usize| c_strings[i].as_ref().map_or(null(), |s| s.as_ptr());
     let functions: *const CallbackFunctions = if null_callbacks { null() } else { &cb };
     // SAFETY: NULL or valid C strings; callbacks NULL or valid while the slot lives.
-    let c = unsafe { fmi2Instantiate(p(0), fmu_type, p(1), p(2), functions, 0, logging_on) };
+    let c = unsafe {
+        (input.target.api.fmi2Instantiate)(p(0), fmu_type, p(1), p(2), functions, 0, logging_on)
+    };
     let valid = name.is_some_and(|n| !n.is_empty())
-        && guid == Some(GUID.as_bytes())
-        && (fmu_type == FMI2_CO_SIMULATION || fmu_type == FMI2_MODEL_EXCHANGE)
+        && guid == Some(input.target.guid.as_bytes())
+        && (fmu_type == FMI2_CO_SIMULATION
+            || (fmu_type == FMI2_MODEL_EXCHANGE && input.target.model_exchange))
         && !null_callbacks;
     assert_eq!(!c.is_null(), valid, "instantiated iff the arguments are valid");
     if c.is_null() {
@@ -272,11 +312,11 @@ fn instantiate(input: &mut Input, slots: &mut Vec<Slot>, stats: &mut Stats) {
         Interface::CoSimulation
     };
     let expected = ModelState::Instantiated;
-    slots.push(Slot { c, log, logged: with_logger, interface, expected });
+    slots.push(Slot { target: input.target, c, log, logged: with_logger, interface, expected });
     if slots.len() > 4 {
         let slot = slots.remove(0);
         // SAFETY: live instance, freed once.
-        unsafe { fmi2FreeInstance(slot.c) };
+        unsafe { (input.target.api.fmi2FreeInstance)(slot.c) };
     }
 }
 
@@ -285,7 +325,8 @@ fn value_references(input: &mut Input, n: usize) -> Vec<u32> {
     (0..n)
         .map(|_| {
             if input.byte() < 240 {
-                VARIABLES[input.byte() as usize % VARIABLES.len()].vr
+                let variables = input.target.variables;
+                variables[input.byte() as usize % variables.len()].vr
             } else {
                 input.pick(&[999, u32::MAX, 1000, 121, 120])
             }
@@ -307,15 +348,15 @@ fn call(input: &mut Input, slot: &Slot, op: u8) -> (Call, Fmi2Status, bool) {
     let (call, status) = unsafe {
         match op {
             3 => {
-                let choices =
-                    [LOG_CATEGORIES[0], LOG_CATEGORIES[3], LOG_CATEGORIES[4], "bogus", ""];
+                let categories = input.target.log_categories;
+                let choices = [categories[0], categories[3], categories[4], "bogus", ""];
                 let names: Vec<CString> = (0..input.pick(&[0usize, 1, 2, 3]))
                     .map(|_| CString::new(input.pick(&choices)).unwrap())
                     .collect();
                 let ptrs: Vec<*const c_char> = names.iter().map(|s| s.as_ptr()).collect();
                 let array = if null_vr { null() } else { ptrs.as_ptr() };
                 let on = input.pick(&[0, 1, 2]);
-                let status = fmi2SetDebugLogging(c, on, ptrs.len(), array);
+                let status = (input.target.api.fmi2SetDebugLogging)(c, on, ptrs.len(), array);
                 return (Call::SetDebugLogging, status, null_vr && !ptrs.is_empty());
             }
             4 => {
@@ -324,20 +365,27 @@ fn call(input: &mut Input, slot: &Slot, op: u8) -> (Call, Fmi2Status, bool) {
                 let (stop_defined, stop) = (input.pick(&[0, 0, 1]), input.real().abs());
                 (
                     Call::SetupExperiment,
-                    fmi2SetupExperiment(c, tol_defined, tol, start, stop_defined, stop),
+                    (input.target.api.fmi2SetupExperiment)(
+                        c,
+                        tol_defined,
+                        tol,
+                        start,
+                        stop_defined,
+                        stop,
+                    ),
                 )
             }
-            5 => (Call::EnterInitializationMode, fmi2EnterInitializationMode(c)),
-            6 => (Call::ExitInitializationMode, fmi2ExitInitializationMode(c)),
-            7 => (Call::Terminate, fmi2Terminate(c)),
-            8 => (Call::Reset, fmi2Reset(c)),
+            5 => (Call::EnterInitializationMode, (input.target.api.fmi2EnterInitializationMode)(c)),
+            6 => (Call::ExitInitializationMode, (input.target.api.fmi2ExitInitializationMode)(c)),
+            7 => (Call::Terminate, (input.target.api.fmi2Terminate)(c)),
+            8 => (Call::Reset, (input.target.api.fmi2Reset)(c)),
             9 => get(input, c, &refs, vr_ptr, null_values),
             10 | 11 => set(input, c, &refs, vr_ptr, null_values),
             12 | 13 => {
                 let t = if input.byte() < 230 { slot.time() } else { input.real() };
                 let h =
                     input.pick(&[1e-3, 1e-3, 0.01, 0.05, 2e-4, 0.0, -1e-3, f64::NAN, 5e-324, 1e-9]);
-                (Call::DoStep, fmi2DoStep(c, t, h, input.pick(&[0, 1])))
+                (Call::DoStep, (input.target.api.fmi2DoStep)(c, t, h, input.pick(&[0, 1])))
             }
             14 => status_call(input, c),
             _ => unsupported(input, c),
@@ -366,19 +414,25 @@ unsafe fn get(
     unsafe {
         match input.byte() % 4 {
             0 => {
-                let status = fmi2GetReal(c, vr, n, or_null(r.as_mut_ptr().cast()).cast());
+                let status =
+                    (input.target.api.fmi2GetReal)(c, vr, n, or_null(r.as_mut_ptr().cast()).cast());
                 if status == OK && !no_values {
                     assert!(r.iter().all(|x| !x.is_nan()), "NaN with fmi2OK: {refs:?} {r:?}");
                 }
                 (Call::GetReal, status)
             }
-            1 => {
-                (Call::GetInteger, fmi2GetInteger(c, vr, n, or_null(i.as_mut_ptr().cast()).cast()))
-            }
-            2 => {
-                (Call::GetBoolean, fmi2GetBoolean(c, vr, n, or_null(b.as_mut_ptr().cast()).cast()))
-            }
-            _ => (Call::GetString, fmi2GetString(c, vr, n, or_null(s.as_mut_ptr().cast()).cast())),
+            1 => (
+                Call::GetInteger,
+                (input.target.api.fmi2GetInteger)(c, vr, n, or_null(i.as_mut_ptr().cast()).cast()),
+            ),
+            2 => (
+                Call::GetBoolean,
+                (input.target.api.fmi2GetBoolean)(c, vr, n, or_null(b.as_mut_ptr().cast()).cast()),
+            ),
+            _ => (
+                Call::GetString,
+                (input.target.api.fmi2GetString)(c, vr, n, or_null(s.as_mut_ptr().cast()).cast()),
+            ),
         }
     }
 }
@@ -402,10 +456,22 @@ unsafe fn set(
     // SAFETY: by the function's contract; value arrays hold `n` elements.
     unsafe {
         match input.byte() % 4 {
-            0 => (Call::SetReal, fmi2SetReal(c, vr, n, p(reals.as_ptr().cast()).cast())),
-            1 => (Call::SetInteger, fmi2SetInteger(c, vr, n, p(ints.as_ptr().cast()).cast())),
-            2 => (Call::SetBoolean, fmi2SetBoolean(c, vr, n, p(ints.as_ptr().cast()).cast())),
-            _ => (Call::SetString, fmi2SetString(c, vr, n, p(strings.as_ptr().cast()).cast())),
+            0 => (
+                Call::SetReal,
+                (input.target.api.fmi2SetReal)(c, vr, n, p(reals.as_ptr().cast()).cast()),
+            ),
+            1 => (
+                Call::SetInteger,
+                (input.target.api.fmi2SetInteger)(c, vr, n, p(ints.as_ptr().cast()).cast()),
+            ),
+            2 => (
+                Call::SetBoolean,
+                (input.target.api.fmi2SetBoolean)(c, vr, n, p(ints.as_ptr().cast()).cast()),
+            ),
+            _ => (
+                Call::SetString,
+                (input.target.api.fmi2SetString)(c, vr, n, p(strings.as_ptr().cast()).cast()),
+            ),
         }
     }
 }
@@ -421,11 +487,16 @@ unsafe fn status_call(input: &mut Input, c: Fmi2Component) -> (Call, Fmi2Status)
     // SAFETY: `c` is live; out pointers are NULL or point to locals.
     unsafe {
         match input.byte() % 5 {
-            0 => {
-                (Call::GetStatus, fmi2GetStatus(c, kind, if no_out { null_mut() } else { &mut s }))
-            }
+            0 => (
+                Call::GetStatus,
+                (input.target.api.fmi2GetStatus)(c, kind, if no_out { null_mut() } else { &mut s }),
+            ),
             1 => {
-                let status = fmi2GetRealStatus(c, kind, if no_out { null_mut() } else { &mut r });
+                let status = (input.target.api.fmi2GetRealStatus)(
+                    c,
+                    kind,
+                    if no_out { null_mut() } else { &mut r },
+                );
                 if status == OK && !no_out {
                     assert!(r.is_finite(), "fmi2LastSuccessfulTime = {r}");
                 }
@@ -433,15 +504,27 @@ unsafe fn status_call(input: &mut Input, c: Fmi2Component) -> (Call, Fmi2Status)
             }
             2 => (
                 Call::GetIntegerStatus,
-                fmi2GetIntegerStatus(c, kind, if no_out { null_mut() } else { &mut i }),
+                (input.target.api.fmi2GetIntegerStatus)(
+                    c,
+                    kind,
+                    if no_out { null_mut() } else { &mut i },
+                ),
             ),
             3 => (
                 Call::GetBooleanStatus,
-                fmi2GetBooleanStatus(c, kind, if no_out { null_mut() } else { &mut b }),
+                (input.target.api.fmi2GetBooleanStatus)(
+                    c,
+                    kind,
+                    if no_out { null_mut() } else { &mut b },
+                ),
             ),
             _ => (
                 Call::GetStringStatus,
-                fmi2GetStringStatus(c, kind, if no_out { null_mut() } else { &mut st }),
+                (input.target.api.fmi2GetStringStatus)(
+                    c,
+                    kind,
+                    if no_out { null_mut() } else { &mut st },
+                ),
             ),
         }
     }
@@ -460,28 +543,36 @@ unsafe fn unsupported(input: &mut Input, c: Fmi2Component) -> (Call, Fmi2Status)
     // SAFETY: `c` is live; every pointer points to a local of the right size.
     unsafe {
         match input.byte() % 10 {
-            0 => (Call::GetFmuState, fmi2GetFMUstate(c, &mut state)),
-            1 => (Call::SetFmuState, fmi2SetFMUstate(c, state)),
-            2 => (Call::FreeFmuState, fmi2FreeFMUstate(c, &mut state)),
-            3 => (Call::SerializedFmuStateSize, fmi2SerializedFMUstateSize(c, state, &mut size)),
-            4 => (Call::SerializeFmuState, fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr(), n)),
+            0 => (Call::GetFmuState, (input.target.api.fmi2GetFMUstate)(c, &mut state)),
+            1 => (Call::SetFmuState, (input.target.api.fmi2SetFMUstate)(c, state)),
+            2 => (Call::FreeFmuState, (input.target.api.fmi2FreeFMUstate)(c, &mut state)),
+            3 => (
+                Call::SerializedFmuStateSize,
+                (input.target.api.fmi2SerializedFMUstateSize)(c, state, &mut size),
+            ),
+            4 => (
+                Call::SerializeFmuState,
+                (input.target.api.fmi2SerializeFMUstate)(c, state, bytes.as_mut_ptr(), n),
+            ),
             5 => (
                 Call::DeSerializeFmuState,
-                fmi2DeSerializeFMUstate(c, bytes.as_ptr(), n, &mut state),
+                (input.target.api.fmi2DeSerializeFMUstate)(c, bytes.as_ptr(), n, &mut state),
             ),
             6 => (
                 Call::GetDirectionalDerivative,
-                fmi2GetDirectionalDerivative(c, &vr, 1, &vr, 1, &value, &mut out),
+                (input.target.api.fmi2GetDirectionalDerivative)(
+                    c, &vr, 1, &vr, 1, &value, &mut out,
+                ),
             ),
             7 => (
                 Call::SetRealInputDerivatives,
-                fmi2SetRealInputDerivatives(c, &vr, 1, &order, &value),
+                (input.target.api.fmi2SetRealInputDerivatives)(c, &vr, 1, &order, &value),
             ),
             8 => (
                 Call::GetRealOutputDerivatives,
-                fmi2GetRealOutputDerivatives(c, &vr, 1, &order, &mut out),
+                (input.target.api.fmi2GetRealOutputDerivatives)(c, &vr, 1, &order, &mut out),
             ),
-            _ => (Call::CancelStep, fmi2CancelStep(c)),
+            _ => (Call::CancelStep, (input.target.api.fmi2CancelStep)(c)),
         }
     }
 }
@@ -530,7 +621,8 @@ fn check(slot: &mut Slot, call: Call, status: Fmi2Status, before: usize, stats: 
     if (call, status) == (Call::DoStep, DISCARD) {
         let mut terminated = FMI2_FALSE;
         // SAFETY: live instance, valid out pointer.
-        assert_eq!(unsafe { fmi2GetBooleanStatus(slot.c, FMI2_TERMINATED, &mut terminated) }, OK);
+        let get_boolean_status = slot.target.api.fmi2GetBooleanStatus;
+        assert_eq!(unsafe { get_boolean_status(slot.c, FMI2_TERMINATED, &mut terminated) }, OK);
         assert_eq!(terminated, FMI2_TRUE, "a discard sets fmi2Terminated");
     }
 }
