@@ -28,6 +28,12 @@ pub fn step_budget(span: f64) -> u64 {
     (BASE + PER_SECOND * span.max(0.0)).min(CAP) as u64
 }
 
+/// The excitation (eq. 4) of `params` with the inputs `x` and `ψ`: where the
+/// tunable parameters enter the right-hand side ([`Simulation::retune`]).
+pub fn excitation(params: &Parameters, x: LinearInput, psi: LinearInput) -> Excitation {
+    Excitation { x0: params.x0, f: params.f, x, psi }
+}
+
 /// The model, the excitation and the branches of eq. 2 form the ODE the
 /// solver integrates.
 pub(crate) struct Rhs<'a> {
@@ -353,11 +359,12 @@ impl Simulation {
         dy
     }
 
-    /// Replaces the tunable parameters `x0` and `f` (between steps).
-    pub fn set_harmonic(&mut self, x0: f64, f: f64) {
-        if (x0, f) != (self.excitation.x0, self.excitation.f) {
-            self.excitation.x0 = x0;
-            self.excitation.f = f;
+    /// Takes the tunable parameters of `params` (set between steps); the
+    /// solver restarts when one of them changed the right-hand side.
+    pub fn retune(&mut self, params: &Parameters) {
+        let tuned = excitation(params, self.excitation.x, self.excitation.psi);
+        if tuned != self.excitation {
+            self.excitation = tuned;
             self.solver.restart();
         }
     }

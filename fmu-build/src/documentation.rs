@@ -181,7 +181,7 @@ impl Description {
             w,
             "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n\
              <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"/>\n\
-             <title>{name}: FMI 2.0 Co-Simulation FMU</title>\n<style>{STYLE}</style>\n\
+             <title>{name}: FMI 2.0 FMU (Model Exchange and Co-Simulation)</title>\n<style>{STYLE}</style>\n\
              </head>\n<body>\n<header>\n<img class=\"icon\" alt=\"The system at its default \
              geometry\" width=\"128\" height=\"128\" src=\"data:image/png;base64,{}\"/>\n\
              <h1>{name}</h1>\n<p class=\"lead\">{}</p>\n</header>\n",
@@ -423,7 +423,7 @@ mod tests {
     fn the_page_has_the_prose_experiment_capabilities_and_citation() {
         let html = project().html(&[0x89, b'P', b'N', b'G']);
         for needle in [
-            "<title>FibrePendulum: FMI 2.0 Co-Simulation FMU</title>",
+            "<title>FibrePendulum: FMI 2.0 FMU (Model Exchange and Co-Simulation)</title>",
             "two tension-only fibres",
             "(eq. 1)",
             "(eq. 2)",

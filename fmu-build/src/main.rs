@@ -1,7 +1,8 @@
-//! Builds the FibrePendulum library, packages it as an FMI 2.0 co-simulation FMU (with an icon and
-//! HTML documentation generated from the model description) and runs the packaged binary over the
-//! model's DefaultExperiment, as a master would. With `--controller` it packages the closed-loop
-//! example's PD controller (`examples/pd_controller`) instead.
+//! Builds the FibrePendulum library, packages it as an FMI 2.0 FMU for Model Exchange and
+//! Co-Simulation (with an icon and HTML documentation generated from the model description) and
+//! runs the packaged binary over the model's DefaultExperiment, as a master would. With
+//! `--controller` it packages the closed-loop example's PD controller (`examples/pd_controller`)
+//! instead.
 
 // The FMU's platform folder is linux64, and the logger relies on the x86_64 SysV calling
 // convention (see runner.rs).

@@ -11,9 +11,9 @@ mod derivatives;
 use crate::model_description::N_MASSES;
 use crate::model_description::{index_of, Causality, Kind, Variability, Variable, VARIABLES};
 use crate::model_description::{vr, ContinuousState, CONTINUOUS_STATES, DEFAULT_TOLERANCE};
-use crate::physics::excitation::{Excitation, LinearInput};
+use crate::physics::excitation::LinearInput;
 use crate::physics::parameters::Parameters;
-use crate::simulation::{write_calculated_parameters, Method, Simulation};
+use crate::simulation::{excitation, write_calculated_parameters, Method, Simulation};
 use crate::values::Values;
 use fmi_export::fmi2::state_machine::{Interface, ModelState};
 use fmi_export::fmi2::Context;
@@ -181,10 +181,9 @@ impl Pendulum {
     pub(super) fn rebuild(&mut self) -> FmiResult {
         let params = self.parameters()?;
         let (x, psi) = self.inputs(self.run.experiment.start_time, None);
-        let excitation = Excitation { x0: params.x0, f: params.f, x, psi };
         let mut sim = Simulation::new(
             &params,
-            excitation,
+            excitation(&params, x, psi),
             self.run.experiment.tolerance,
             self.run.experiment.start_time,
             Method::from_parameter(self.run.values.integer(vr::SOLVER)),
@@ -460,14 +459,15 @@ impl Pendulum {
     }
 
     /// Carries inputs and tunable parameters set between steps into the
-    /// running simulation.
+    /// running simulation: the inputs from their new values, the parameters
+    /// all through [`Simulation::retune`] (the set is checked already).
     fn apply_to_running_simulation(&mut self, set: &[usize]) {
         let t = self.simulation().time();
         let (x, psi) = self.inputs(t, Some(t));
         let touched =
             |r| set.iter().any(|&i| VARIABLES[i].kind == Kind::Real && VARIABLES[i].vr == r);
         let (set_x, set_psi) = (touched(vr::X), touched(vr::PSI));
-        let (x0, f) = (self.run.values.real(vr::X0), self.run.values.real(vr::F));
+        let params = Parameters::from_values(&self.run.values);
         let sim = self.run.simulation.as_mut().expect("simulation exists after initialization");
         if set_x {
             sim.excitation.x = x;
@@ -475,7 +475,7 @@ impl Pendulum {
         if set_psi {
             sim.excitation.psi = psi;
         }
-        sim.set_harmonic(x0, f);
+        sim.retune(&params);
     }
 
     /// The inputs `x`, `ψ` as set, moving from time `t` with the rates
