@@ -7,6 +7,7 @@
 //! a panic injected with the `fault-injection` feature:
 //! `cargo test --release --features fault-injection --test abuse_call_order`.
 
+#[macro_use]
 mod abuse_support;
 mod common;
 
@@ -48,24 +49,6 @@ fn the_call_list_is_every_exported_function() {
     assert_eq!(expected.len(), 44);
     assert_eq!(c_api_functions(), expected);
     assert_eq!(exported_functions(), expected);
-}
-
-/// Runs the suite function `$name(fmu)` as one test per FMU.
-macro_rules! for_each_fmu {
-    ($($name:ident),* $(,)?) => {
-        $(
-            mod $name {
-                #[test]
-                fn pendulum() {
-                    super::$name(crate::common::pendulum());
-                }
-                #[test]
-                fn controller() {
-                    super::$name(crate::common::controller());
-                }
-            }
-        )*
-    };
 }
 
 for_each_fmu!(

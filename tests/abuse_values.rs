@@ -7,6 +7,7 @@
 //! A value that is accepted either works or ends the step in fmi2Discard:
 //! never NaN outputs with fmi2OK.
 
+#[macro_use]
 mod abuse_support;
 mod common;
 
@@ -90,24 +91,6 @@ fn a_vr(fmu: &Fmu, access: Access) -> u32 {
             .map_or(0, |v| v.vr),
         Access::GetString | Access::SetString => 0,
     }
-}
-
-/// Runs the suite function `$name(fmu)` as one test per FMU.
-macro_rules! for_each_fmu {
-    ($($name:ident),* $(,)?) => {
-        $(
-            mod $name {
-                #[test]
-                fn pendulum() {
-                    super::$name(crate::common::pendulum());
-                }
-                #[test]
-                fn controller() {
-                    super::$name(crate::common::controller());
-                }
-            }
-        )*
-    };
 }
 
 for_each_fmu!(

@@ -12,6 +12,26 @@ use fibre_pendulum::model_description::{Causality, Kind, Variable};
 use std::ffi::{c_char, CString};
 use std::ptr::{null, null_mut};
 
+/// Runs each suite function `$name(fmu: &'static Fmu)` as one test per FMU: a module
+/// `$name` with the tests `pendulum` and `controller`.
+#[allow(unused_macros)]
+macro_rules! for_each_fmu {
+    ($($name:ident),* $(,)?) => {
+        $(
+            mod $name {
+                #[test]
+                fn pendulum() {
+                    super::$name(crate::common::pendulum());
+                }
+                #[test]
+                fn controller() {
+                    super::$name(crate::common::controller());
+                }
+            }
+        )*
+    };
+}
+
 /// Every instance function of the API (all but fmi2GetTypesPlatform,
 /// fmi2GetVersion and fmi2Instantiate); `abuse_call_order` checks this list
 /// against fmi-export's C functions and exports.
