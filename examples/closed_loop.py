@@ -7,7 +7,7 @@ The controller moves both anchors together through the FMU's input ``x``
     x = clamp(-(Kp phi + Kd omega), -x_max, x_max),
 
 whose gains are placed on the pendulum's linearised model (derivation: module
-doc of examples/pd_controller/lib.rs and the README, "Closed loop"):
+doc of examples/pd_controller/src/lib.rs and the README, "Closed loop"):
 
     I_A phi'' = -K phi - c omega + B x,
     K = k_v (a d/l_eq)^2 - m g l/2,  c = b_v (a d/l_eq)^2,  B = k_v (a d/l_eq)^2 / d,

@@ -402,7 +402,7 @@ fn dl_cycle(path: &std::path::Path) {
     let log = Box::new(Log::default());
     let cb = callbacks(&log);
     let (name, guid) = (CString::new("dl").unwrap(), CString::new(GUID).unwrap());
-    // SAFETY: the symbols' real signatures (src/fmi2/exports.rs); the
+    // SAFETY: the symbols' real signatures (fmi-export/src/fmi2/c_api.rs); the
     // function pointers are not used after `lib` is dropped.
     unsafe {
         let c = lib.get::<Instantiate>(c"fmi2Instantiate")(

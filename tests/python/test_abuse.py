@@ -79,7 +79,7 @@ SIGNATURES = {
 }
 
 # FMI 2.0.4, section 4.2.4, the Co-Simulation table of allowed calls,
-# transcribed from the standard independently of src/fmi2/state_machine.rs,
+# transcribed from the standard independently of fmi-export/src/fmi2/state_machine.rs,
 # for the states a master can reach with this FMU (stepInProgress and
 # stepCanceled never occur: fmi2DoStep is synchronous; the error state needs
 # a panic, which the packaged binary cannot be made to have).
