@@ -6,7 +6,7 @@ use std::env;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-/// The package that holds the FMUs' code.
+/// The package of the pendulum FMU, whose build script generates its model description.
 const PACKAGE: &str = "fibre-pendulum";
 
 /// A shared library to package as an FMU.
@@ -15,17 +15,17 @@ pub enum Binary {
     /// FibrePendulum: the package's library; `n_masses` selects a variant (`None`: the source's
     /// default), whose model description its build script generates (`build.rs`).
     Pendulum { n_masses: Option<usize> },
-    /// PdController: the cdylib example `examples/pd_controller` (the closed-loop example), with
-    /// the model description next to its source.
+    /// PdController: the package `pd-controller` in `examples/pd_controller` (the closed-loop
+    /// example) with its feature `export`, and the model description next to its source.
     Controller,
 }
 
 impl Binary {
-    /// What follows `cargo build --release -p fibre-pendulum`.
+    /// What follows `cargo build --release`.
     fn target_args(self) -> &'static [&'static str] {
         match self {
-            Binary::Pendulum { .. } => &["--lib"],
-            Binary::Controller => &["--example", "pd_controller"],
+            Binary::Pendulum { .. } => &["-p", PACKAGE, "--lib"],
+            Binary::Controller => &["-p", "pd-controller", "--features", "export", "--lib"],
         }
     }
 
@@ -33,7 +33,7 @@ impl Binary {
     fn output(self, platform: &Platform) -> String {
         match self {
             Binary::Pendulum { .. } => platform.library_file("fibre_pendulum"),
-            Binary::Controller => format!("examples/{}", platform.library_file("pd_controller")),
+            Binary::Controller => platform.library_file("pd_controller"),
         }
     }
 }
@@ -123,7 +123,7 @@ fn release_dir(dir: &Path, platform: &Platform) -> PathBuf {
     }
 }
 
-/// Runs `cargo build --release -p fibre-pendulum` for `binary` (with `FIBRE_PENDULUM_N_MASSES`
+/// Runs `cargo build --release` of `binary`'s package (with `FIBRE_PENDULUM_N_MASSES`
 /// for a pendulum variant) on `platform` and returns the built shared library and its model
 /// description.
 pub fn build_library(
@@ -135,7 +135,7 @@ pub fn build_library(
     platform.check_toolchain(on_path)?;
     let cargo = platform.cargo();
     let mut args: Vec<&str> =
-        vec!["build", "--release", "-p", PACKAGE, "--message-format=json-render-diagnostics"];
+        vec!["build", "--release", "--message-format=json-render-diagnostics"];
     args.extend(binary.target_args());
     args.extend(cargo.args.iter().map(String::as_str));
     let command = format!("{} {}", cargo.program.to_string_lossy(), args.join(" "));

@@ -1,8 +1,8 @@
-//! Builds the FibrePendulum library, packages it as an FMI 2.0 co-simulation FMU (with an icon and
-//! HTML documentation generated from the model description) and runs the packaged binary over the
-//! model's DefaultExperiment, as a master would. With `--controller` it packages the closed-loop
-//! example's PD controller (`examples/pd_controller`) instead. `--platforms` adds binaries for
-//! other platforms, cross-compiled (platform.rs).
+//! Builds the FibrePendulum library, packages it as an FMI 2.0 FMU for Model Exchange and
+//! Co-Simulation (with an icon and HTML documentation generated from the model description) and
+//! runs the packaged binary over the model's DefaultExperiment, as a master would. With
+//! `--controller` it packages the closed-loop example's PD controller (`examples/pd_controller`)
+//! instead. `--platforms` adds binaries for other platforms, cross-compiled (platform.rs).
 
 // The host platform is x86_64 Linux (platform.rs), and the logger relies on the x86_64 SysV
 // calling convention (see runner.rs).
@@ -43,8 +43,9 @@ Options:
                 GUID, 8 N + 2 continuous states and 2 N + 2 event indicators; built in
                 <target dir>/variants/n_masses-N (default: the source's n_masses)
   --no-run      package only; do not load and simulate the FMU
-  --controller  package the closed-loop example's PD controller (examples/pd_controller, with
-                its modelDescription.xml) as PdController.fmu instead; packages only
+  --controller  package the closed-loop example's PD controller (the package pd-controller in
+                examples/pd_controller, with its modelDescription.xml) as PdController.fmu
+                instead; packages only
   --platforms LIST
                 the binaries to pack: `host` (default: x86_64 Linux, built with this cargo),
                 `all` (every platform with a folder of its own in an FMI 2.0 FMU: x86_64-linux

@@ -211,7 +211,8 @@ def test_fmpy_validates_and_lists_both_platforms():
 def test_no_c_long_in_the_library():
     """C `long` is 64 bits on Linux (LP64) and 32 on Windows (LLP64): the FMI 2.0 API has none,
     and a `c_long`/`c_ulong` in the library's source would be one of the two wrong somewhere."""
-    hits = [f"{p.relative_to(ROOT)}:{i + 1}" for p in (ROOT / "src").rglob("*.rs")
+    sources = [p for d in ("src", "fmi-export/src") for p in (ROOT / d).rglob("*.rs")]
+    hits = [f"{p.relative_to(ROOT)}:{i + 1}" for p in sources
             for i, line in enumerate(p.read_text().splitlines())
             if re.search(r"\bc_u?long\b", line)]
     assert hits == []

@@ -34,6 +34,19 @@ const _: () = assert!(
         && size_of::<usize>() == size_of::<*const c_void>()
 );
 
+// The sizes fmi2TypesPlatform.h gives these types on every platform the FMU is built for, LP64
+// (Linux: C `long` is 64 bits) and LLP64 (Windows: `long` is 32 bits) alike: `int` and
+// `unsigned int` are 32 bits on both, `size_t` is pointer-sized. No C `long` occurs in the FMI 2.0
+// API, so none may occur here. Checked at compile time for each target.
+const _: () = assert!(
+    size_of::<Fmi2Integer>() == 4
+        && size_of::<Fmi2Boolean>() == 4
+        && size_of::<Fmi2ValueReference>() == 4
+        && size_of::<Fmi2Status>() == 4
+        && size_of::<Fmi2Real>() == 8
+        && size_of::<usize>() == size_of::<*const c_void>()
+);
+
 pub const FMI2_TRUE: Fmi2Boolean = 1;
 pub const FMI2_FALSE: Fmi2Boolean = 0;
 pub const FMI2_MODEL_EXCHANGE: Fmi2Type = 0;
@@ -43,22 +56,7 @@ pub const FMI2_PENDING_STATUS: Fmi2StatusKind = 1;
 pub const FMI2_LAST_SUCCESSFUL_TIME: Fmi2StatusKind = 2;
 pub const FMI2_TERMINATED: Fmi2StatusKind = 3;
 
-/// `fmi2Status` values.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
-pub enum Status {
-    Ok = 0,
-    Warning = 1,
-    Discard = 2,
-    Error = 3,
-    Fatal = 4,
-}
-
-impl Status {
-    /// The C value.
-    pub fn code(self) -> Fmi2Status {
-        self as Fmi2Status
-    }
-}
+pub use crate::status::Status;
 
 /// `fmi2CallbackLogger`: a printf-style variadic function.
 pub type CallbackLogger = Option<
@@ -84,4 +82,16 @@ pub struct CallbackFunctions {
     pub free_memory: CallbackFreeMemory,
     pub step_finished: StepFinished,
     pub component_environment: Fmi2ComponentEnvironment,
+}
+
+/// `fmi2EventInfo`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct EventInfo {
+    pub new_discrete_states_needed: Fmi2Boolean,
+    pub terminate_simulation: Fmi2Boolean,
+    pub nominals_of_continuous_states_changed: Fmi2Boolean,
+    pub values_of_continuous_states_changed: Fmi2Boolean,
+    pub next_event_time_defined: Fmi2Boolean,
+    pub next_event_time: Fmi2Real,
 }
