@@ -27,8 +27,10 @@ REPO_ROOT = Path(__file__).resolve().parents[1]
 IDENTITY_JSON = "fmu_identity.json"
 
 #: Files and directories whose content builds the FMU (relative to the repo
-#: root). fmi-export/ is listed for the FMI layer's own crate once it exists.
-SOURCE_PATHS = ("Cargo.toml", "Cargo.lock", "build.rs", "src", "modelDescription", "fmu-build", "fmi-export")
+#: root), the FMI layer (fmi-export/) and the generator of the Rust interface (fmi-codegen/).
+SOURCE_PATHS = (
+    "Cargo.toml", "Cargo.lock", "build.rs", "src", "modelDescription", "fmu-build", "fmi-export", "fmi-codegen"
+)
 _SKIP_DIRS = {"target", "__pycache__", ".git"}
 _LIB_SUFFIXES = (".so", ".dll", ".dylib")
 

@@ -20,7 +20,7 @@ SKIP_DIRS = {"target", "node_modules"}  # and every hidden directory (.git, .ven
 # Link targets that another branch adds (ARCHITECTURE.md: issue 11, item 4). A
 # link to one of them may dangle until that branch is merged; once the target
 # exists, test_pending_targets_are_still_missing asks to remove it from here.
-PENDING = {"ARCHITECTURE.md"}
+PENDING: set[str] = set()
 
 FENCE = re.compile(r"^(```|~~~).*?^\1[ \t]*$", re.M | re.S)
 CODE_SPAN = re.compile(r"`[^`\n]*`")
