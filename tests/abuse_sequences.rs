@@ -43,6 +43,8 @@ fn controller() -> &'static sequence::Target {
         // SAFETY: `c` is a live controller instance by the field's contract.
         state: |c| unsafe { Instance::<PdController>::from_component(c) }.expect("live").state,
         model_exchange: false,
+        fmu_state: <PdController as fmi_export::fmi2::model::Model>::CAPABILITIES
+            .can_get_and_set_fmu_state,
     })
 }
 
@@ -78,6 +80,7 @@ fn sequences(target: &'static sequence::Target) {
         slowest.0
     );
     assert!(total.instances > count / 2 && total.ok > total.calls / 10, "{total:?}");
-    // real FMU states were restored and read back from their bytes
-    assert!(total.restored > 0 && total.deserialized > 0, "{total:?}");
+    // real FMU states were restored and read back from their bytes, where the FMU has them
+    let with_states = total.restored > 0 && total.deserialized > 0;
+    assert_eq!(with_states, target.fmu_state, "{total:?}");
 }

@@ -61,6 +61,8 @@ pub struct Target {
     /// The state of a live instance (the C API has no call for it).
     pub state: unsafe fn(Fmi2Component) -> ModelState,
     pub model_exchange: bool,
+    /// `canGetAndSetFMUstate`: the sequences must then restore real states.
+    pub fmu_state: bool,
 }
 
 impl Target {
@@ -75,6 +77,8 @@ impl Target {
             // SAFETY: `c` is a live pendulum instance by the field's contract.
             state: |c| unsafe { (*c.cast::<Instance>()).state },
             model_exchange: true,
+            fmu_state: <Pendulum as fmi_export::fmi2::model::Model>::CAPABILITIES
+                .can_get_and_set_fmu_state,
         })
     }
 }
