@@ -7,7 +7,7 @@ pub mod instance;
 mod model;
 mod model_exchange;
 
-pub use fmi_export::fmi2::{c_api, state_machine, types};
+pub use fmi_export::fmi2::{c_api, state_machine, types, Model};
 pub use instance::Pendulum;
 
 /// The exported `fmi2*` functions of the FibrePendulum binary.
