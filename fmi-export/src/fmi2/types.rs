@@ -34,19 +34,6 @@ const _: () = assert!(
         && size_of::<usize>() == size_of::<*const c_void>()
 );
 
-// The sizes fmi2TypesPlatform.h gives these types on every platform the FMU is built for, LP64
-// (Linux: C `long` is 64 bits) and LLP64 (Windows: `long` is 32 bits) alike: `int` and
-// `unsigned int` are 32 bits on both, `size_t` is pointer-sized. No C `long` occurs in the FMI 2.0
-// API, so none may occur here. Checked at compile time for each target.
-const _: () = assert!(
-    size_of::<Fmi2Integer>() == 4
-        && size_of::<Fmi2Boolean>() == 4
-        && size_of::<Fmi2ValueReference>() == 4
-        && size_of::<Fmi2Status>() == 4
-        && size_of::<Fmi2Real>() == 8
-        && size_of::<usize>() == size_of::<*const c_void>()
-);
-
 pub const FMI2_TRUE: Fmi2Boolean = 1;
 pub const FMI2_FALSE: Fmi2Boolean = 0;
 pub const FMI2_MODEL_EXCHANGE: Fmi2Type = 0;
