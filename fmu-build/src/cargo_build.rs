@@ -82,7 +82,7 @@ mod tests {
         assert_eq!(built, PathBuf::from("/t/x86_64-pc-windows-gnu/release"));
         assert_eq!(
             built.join(Binary::Controller.output(windows)),
-            built.join("examples/pd_controller.dll")
+            built.join("pd_controller.dll")
         );
         assert_eq!(release_dir(t, host), PathBuf::from("/t/release"));
     }
