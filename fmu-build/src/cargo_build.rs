@@ -80,10 +80,7 @@ mod tests {
         assert_eq!(build_dir(t, Some(0), windows), PathBuf::from("/t/variants/n_masses-0/cross"));
         let built = release_dir(t, windows);
         assert_eq!(built, PathBuf::from("/t/x86_64-pc-windows-gnu/release"));
-        assert_eq!(
-            built.join(Binary::Controller.output(windows)),
-            built.join("pd_controller.dll")
-        );
+        assert_eq!(built.join(Binary::Controller.output(windows)), built.join("pd_controller.dll"));
         assert_eq!(release_dir(t, host), PathBuf::from("/t/release"));
     }
 }
