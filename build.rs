@@ -59,20 +59,10 @@ const MAX_MASSES: usize = 50;
 
 // ---------------------------------------------------------------- completing the XML
 
-/// FNV-1a, 64 bit, from `basis`.
-fn fnv1a(bytes: &[u8], basis: u64) -> u64 {
-    bytes.iter().fold(basis, |h, &b| (h ^ u64::from(b)).wrapping_mul(0x100_0000_01b3))
-}
-
-/// The GUID of the variant with `n` masses of the source with GUID `source`:
-/// 128 bits of FNV-1a (two bases) of both, as a version-8 (custom) UUID.
+/// The GUID of the variant with `n` masses of the source with GUID `source` (a UUID derived
+/// from both, [`fmi_codegen::derived_guid`]).
 fn variant_guid(source: &str, n: usize) -> String {
-    let key = format!("{source} n_masses={n}");
-    let (a, b) = (fnv1a(key.as_bytes(), 0xcbf2_9ce4_8422_2325), fnv1a(key.as_bytes(), 0x8422_2325));
-    let x = (u128::from(a) << 64) | u128::from(b);
-    let x = (x & !(0xf << 76) | (0x8 << 76)) & !(0x3 << 62) | (0x2 << 62);
-    let h = format!("{x:032x}");
-    format!("{{{}-{}-{}-{}-{}}}", &h[..8], &h[8..12], &h[12..16], &h[16..20], &h[20..])
+    fmi_codegen::derived_guid(&format!("{source} n_masses={n}"))
 }
 
 /// Replaces the value of the first attribute `key` after byte `from` of `text`.

@@ -43,8 +43,7 @@ fn controller() -> &'static sequence::Target {
         // SAFETY: `c` is a live controller instance by the field's contract.
         state: |c| unsafe { Instance::<PdController>::from_component(c) }.expect("live").state,
         model_exchange: false,
-        fmu_state: <PdController as fmi_export::fmi2::model::Model>::CAPABILITIES
-            .can_get_and_set_fmu_state,
+        fmu_state: <PdController as fmi_export::Model>::CAPABILITIES.can_get_and_set_fmu_state,
     })
 }
 

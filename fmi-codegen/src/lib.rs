@@ -10,6 +10,8 @@
 //! [`generate`] does both for one file and checks that value references are unique per
 //! type, so the binary's tables cannot drift from the interface it declares.
 
+pub mod fmi3;
+
 use quick_xml::events::{BytesStart, Event};
 use quick_xml::Reader;
 use std::fmt::Write as _;
@@ -228,6 +230,42 @@ pub fn check(desc: &Description) {
 
 /// For a build script: parses and checks the model description `text` and writes its Rust
 /// view to `out_dir/model_description.rs`; returns the description.
+/// FNV-1a, 64 bit, from `basis`.
+fn fnv1a(bytes: &[u8], basis: u64) -> u64 {
+    bytes.iter().fold(basis, |h, &b| (h ^ u64::from(b)).wrapping_mul(0x100_0000_01b3))
+}
+
+/// A GUID derived from `key`: 128 bits of FNV-1a (two bases), as a version-8 (custom) UUID.
+/// A build derives the GUID of a variant, or the token of another description, from the
+/// source's GUID, so a master never mixes one description with another's binary.
+pub fn derived_guid(key: &str) -> String {
+    let (a, b) = (fnv1a(key.as_bytes(), 0xcbf2_9ce4_8422_2325), fnv1a(key.as_bytes(), 0x8422_2325));
+    let x = (u128::from(a) << 64) | u128::from(b);
+    let x = (x & !(0xf << 76) | (0x8 << 76)) & !(0x3 << 62) | (0x2 << 62);
+    let h = format!("{x:032x}");
+    format!("{{{}-{}-{}-{}-{}}}", &h[..8], &h[8..12], &h[12..16], &h[16..20], &h[20..])
+}
+
+/// Writes the FMI 3.0 description of the scalar description `text` ([`fmi3::from_scalars`])
+/// to `$OUT_DIR/fmi3/modelDescription.xml`, with an instantiation token derived from its GUID,
+/// and its Rust view to `$OUT_DIR/fmi3_description.rs`: `INSTANTIATION_TOKEN`, `TIME_VR`.
+pub fn generate_fmi3(text: &str, out_dir: &Path) {
+    let token = derived_guid(&format!("{} FMI 3.0", parse(text).guid));
+    let dir = out_dir.join("fmi3");
+    std::fs::create_dir_all(&dir).expect("cannot create $OUT_DIR/fmi3");
+    std::fs::write(dir.join("modelDescription.xml"), fmi3::from_scalars(text, &token))
+        .expect("cannot write the FMI 3.0 description");
+    let view = format!(
+        "/// `instantiationToken` of the FMI 3.0 model description.\n\
+         pub const INSTANTIATION_TOKEN: &str = {token:?};\n\
+         /// Value reference of the independent variable `time` (FMI 3.0).\n\
+         pub const TIME_VR: u32 = {};\n",
+        fmi3::time_vr(text)
+    );
+    std::fs::write(out_dir.join("fmi3_description.rs"), view)
+        .expect("cannot write the FMI 3.0 view");
+}
+
 pub fn generate(text: &str, out_dir: &Path) -> Description {
     let desc = parse(text);
     check(&desc);

@@ -234,7 +234,7 @@ macro_rules! fmu_state_api {
                 $restorable(state, interface)
             }
             fn format() -> crate::state_codec::Format {
-                state_format::<M>()
+                state_format::<M>(LAYOUT)
             }
             fn encode_model(
                 model: &M,
@@ -245,9 +245,9 @@ macro_rules! fmu_state_api {
             fn decode_model(
                 r: &mut crate::state_codec::Reader,
                 interface: Interface,
-                state: ModelState,
+                _: ModelState,
             ) -> Result<M, String> {
-                M::decode_state(r, interface, state)
+                M::decode_state(r, interface, LAYOUT)
             }
         }
 

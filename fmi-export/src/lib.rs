@@ -59,7 +59,10 @@ pub mod gateway;
 pub mod handle;
 pub mod interface;
 pub mod log_categories;
+pub mod model;
 pub mod model_description;
 pub mod resource_uri;
 pub mod state_codec;
 pub mod status;
+
+pub use model::Model;

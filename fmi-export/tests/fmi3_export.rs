@@ -9,7 +9,7 @@ mod fmi3_support;
 
 use fmi3_support::*;
 use fmi_export::fmi3::c_api::Api;
-use fmi_export::fmi3::Model;
+use fmi_export::model::{Layout, Model};
 use std::path::PathBuf;
 
 fmi_export::export_fmi3!(Decay);
@@ -44,7 +44,7 @@ fn the_exports_are_the_layer_functions() {
     assert_eq!(x, vec![(-0.5f64).exp(); 2], "exact solution with k = 0.5 after 1 s");
     // SAFETY: a NULL instance.
     assert_eq!(unsafe { fmi3Terminate(std::ptr::null_mut()) }, ERROR);
-    assert_eq!(Decay::INSTANTIATION_TOKEN, TOKEN);
+    assert_eq!(Decay::description(Layout::Arrays).token, TOKEN);
 }
 
 /// fmpy's `fmi3FunctionTypes.h` in the venv.

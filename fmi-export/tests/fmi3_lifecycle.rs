@@ -94,7 +94,7 @@ fn model_exchange_runs_through_event_and_continuous_time_mode() {
     assert_eq!((s, v), (OK, vec![-6.0, -8.0]), "values stay readable in Terminated");
     assert_eq!(fmu.reset(), OK);
     assert_eq!(fmu.state(), ModelState::Instantiated);
-    assert_eq!(fmu.model(), fmi_export::fmi3::Model::instantiate(ME));
+    assert_eq!(fmu.model(), fmi_export::Model::instantiate(ME, fmi_export::model::Layout::Arrays));
 }
 
 #[test]

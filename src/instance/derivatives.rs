@@ -2,9 +2,10 @@
 //! argument checks and the choice of the derivative; the derivatives come
 //! from [`crate::simulation::Simulation`] (`simulation/derivatives.rs`).
 
-use super::{Call, FmiError, FmiResult, Num, Pendulum, Phase};
+use super::{FmiError, FmiResult, Num, Pendulum};
 use crate::model_description::{index_of, vr, Causality, Kind, VARIABLES};
 use crate::simulation::Simulation;
+use fmi_export::model::{Context, Phase};
 
 /// `maxOutputDerivativeOrder` of the model description.
 const MAX_OUTPUT_DERIVATIVE_ORDER: i32 = 1;
@@ -86,7 +87,7 @@ impl Pendulum {
     /// its seeds).
     pub fn directional_derivative(
         &mut self,
-        ctx: &Call,
+        ctx: &Context,
         unknowns: &[u32],
         knowns: &[u32],
         seed: &[f64],

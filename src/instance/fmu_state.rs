@@ -12,11 +12,12 @@
 //! declared range, so a state from another build, a truncated or a corrupted
 //! one is refused with a message.
 
-use super::{Experiment, InputRates, Interface, Pendulum, Run};
+use super::{fixed_layout, Experiment, InputRates, Interface, Pendulum, Run};
 use crate::model_description::{Causality, VARIABLES};
 use crate::physics::parameters::Parameters;
 use crate::simulation::Simulation;
 use crate::values::Values;
+use fmi_export::model::Layout;
 use fmi_export::state_codec::{Reader, Writer};
 
 /// Version of the payload; 2: the interface (Model Exchange or Co-Simulation) and the
@@ -45,13 +46,9 @@ pub fn encode(model: &Pendulum, p: &mut Writer) {
     }
 }
 
-/// The model of an instance of `interface` (with `fixed_layout`, see [`Pendulum`]) from its
-/// payload, checked.
-pub fn decode(
-    r: &mut Reader,
-    interface: Interface,
-    fixed_layout: Option<usize>,
-) -> Result<Pendulum, String> {
+/// The model of an instance of `interface` and `layout` from its payload, checked.
+pub fn decode(r: &mut Reader, interface: Interface, layout: Layout) -> Result<Pendulum, String> {
+    let fixed_layout = fixed_layout(interface, layout);
     let values = Values::from_slots(r.f64s(VARIABLES.len(), "variable values")?)
         .expect("length checked by the reader");
     check_values(&values)?;
@@ -87,6 +84,7 @@ pub fn decode(
     }
     Ok(Pendulum {
         interface,
+        layout,
         fixed_layout,
         run: Run { values, experiment, simulation, stale, terminated, rates },
     })

@@ -1,15 +1,16 @@
 //! The pendulum as an FMI model, independent of the FMI version: values, experiment and
-//! simulation of one instance, Model Exchange, derivatives and the FMU-state payload. The FMI 2.0
-//! and 3.0 front ends (`crate::fmi2`, `crate::fmi3`) are thin adapters that call these methods
-//! with a [`Call`] (the phase of their state machine, their function names, their logger).
+//! simulation of one instance, Model Exchange, derivatives and the FMU-state payload, behind
+//! the version-neutral trait `fmi_export::Model` ([`api`]), which both FMI front ends call.
 //!
 //! Every method validates its arguments completely before it changes
 //! anything, so a rejected call leaves the instance as it was (and in the
 //! state it was in): the master may correct the call and go on.
 
+mod api;
 mod derivatives;
 pub mod fmu_state;
 mod model_exchange;
+pub mod variables;
 
 use crate::model_description::N_MASSES;
 use crate::model_description::{vr, ContinuousState, CONTINUOUS_STATES, DEFAULT_TOLERANCE};
@@ -20,6 +21,7 @@ pub use crate::simulation::StateOrder;
 use crate::simulation::{excitation, write_calculated_parameters, Method, Simulation};
 use crate::values::Values;
 use fmi_export::experiment::{check_experiment, check_step};
+use fmi_export::model::{Context, Layout, Phase};
 pub use fmi_export::model_description::Num;
 use fmi_export::model_description::{check_set, resolve};
 pub use fmi_export::status::{FmiError, FmiResult, Status};
@@ -27,49 +29,9 @@ pub use fmi_export::status::{FmiError, FmiResult, Status};
 /// The interface an instance was created for (the same two in FMI 2.0 and 3.0).
 pub use fmi_export::interface::Interface;
 
-/// Where the front end's state machine is, as far as the model's rules depend on it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Phase {
-    /// After instantiation (and FMI 3.0 Configuration Mode): every parameter may be set.
-    Instantiated,
-    /// Initialization Mode: every parameter may be set; the simulation is built from them.
-    Initialization,
-    /// Co-Simulation between steps (FMI 2.0 stepComplete, FMI 3.0 Step Mode).
-    Step,
-    /// Model Exchange Event Mode.
-    Event,
-    /// Model Exchange Continuous-Time Mode: only continuous inputs change.
-    ContinuousTime,
-    /// Any other state (the front end's table decides what is allowed there).
-    Other,
-}
-
-impl Phase {
-    /// Whether the simulation runs (inputs and tunable parameters go into it).
-    fn running(self) -> bool {
-        matches!(self, Phase::Step | Phase::Event | Phase::ContinuousTime)
-    }
-}
-
-/// What a method needs of the front end that calls it.
-pub struct Call<'a> {
-    pub phase: Phase,
-    /// Prefix of the front end's function names in messages: `fmi2` or `fmi3`.
-    pub api: &'static str,
-    /// Logs a life-cycle event (category `logEvents`).
-    pub log: &'a dyn Fn(&str),
-}
-
-impl Call<'_> {
-    /// Logs at the `logEvents` category.
-    pub fn event(&self, message: &str) {
-        (self.log)(message);
-    }
-
-    /// The front end's function `name` (without prefix), e.g. `Reset` → `fmi2Reset`.
-    pub fn function(&self, name: &str) -> String {
-        format!("{}{name}", self.api)
-    }
+/// Whether the simulation runs in `phase` (inputs and tunable parameters go into it).
+fn running(phase: Phase) -> bool {
+    matches!(phase, Phase::Step | Phase::Event | Phase::ContinuousTime)
 }
 
 /// Whether `v` is one of `states` or the derivative of one.
@@ -102,6 +64,8 @@ impl Default for Experiment {
 pub struct Pendulum {
     /// The interface of the instantiation.
     pub interface: Interface,
+    /// How the master's description shows the per-mass variables.
+    pub layout: Layout,
     /// `n_masses` an instance must keep because its model description declares the state
     /// layout for it (FMI 2.0 Model Exchange); `None`: any `n_masses`.
     pub(crate) fixed_layout: Option<usize>,
@@ -158,15 +122,22 @@ impl Default for Run {
     }
 }
 
+/// A Model Exchange instance of the description with scalars keeps its state layout, that of
+/// the described `n_masses`.
+pub(crate) fn fixed_layout(interface: Interface, layout: Layout) -> Option<usize> {
+    (interface == Interface::ModelExchange && layout == Layout::Scalars).then_some(N_MASSES)
+}
+
 impl Pendulum {
-    /// Right after instantiation: start values, default experiment; `fixed_layout` as the field.
-    pub fn new(interface: Interface, fixed_layout: Option<usize>) -> Self {
-        Self { interface, fixed_layout, run: Run::default() }
+    /// Right after instantiation: start values, default experiment.
+    pub fn new(interface: Interface, layout: Layout) -> Self {
+        let fixed_layout = fixed_layout(interface, layout);
+        Self { interface, layout, fixed_layout, run: Run::default() }
     }
 
     pub fn setup_experiment(
         &mut self,
-        ctx: &Call,
+        ctx: &Context,
         tolerance: Option<f64>,
         start_time: f64,
         stop_time: Option<f64>,
@@ -213,7 +184,7 @@ impl Pendulum {
         Ok(())
     }
 
-    pub fn enter_initialization_mode(&mut self, ctx: &Call) -> FmiResult {
+    pub fn enter_initialization_mode(&mut self, ctx: &Context) -> FmiResult {
         self.rebuild()?;
         ctx.event("entered initialization mode");
         Ok(())
@@ -222,7 +193,7 @@ impl Pendulum {
     /// Then stepComplete (Co-Simulation) or event mode (Model Exchange: the
     /// branches from the initial state, held since the rebuild;
     /// fmi2NewDiscreteStates updates them for set inputs).
-    pub fn exit_initialization_mode(&mut self, ctx: &Call) -> FmiResult {
+    pub fn exit_initialization_mode(&mut self, ctx: &Context) -> FmiResult {
         if self.run.stale {
             self.rebuild()?;
         }
@@ -238,7 +209,7 @@ impl Pendulum {
         Ok(())
     }
 
-    pub fn terminate(&mut self, ctx: &Call) {
+    pub fn terminate(&mut self, ctx: &Context) {
         if let Some(sim) = &self.run.simulation {
             let s = sim.stats();
             ctx.event(&format!(
@@ -258,7 +229,7 @@ impl Pendulum {
 
     /// `fmi2DoStep`, `fmi3DoStep`; a step the solver cannot complete is discarded (the
     /// layer moves the instance to its state for it).
-    pub fn do_step(&mut self, ctx: &Call, t: f64, h: f64) -> FmiResult {
+    pub fn do_step(&mut self, _: &Context, t: f64, h: f64) -> FmiResult {
         let now = self.simulation().time();
         let stop = self.run.experiment.stop_time;
         let t_end = check_step(now, t, h, stop).map_err(FmiError::error)?;
@@ -268,28 +239,13 @@ impl Pendulum {
             Ok(()) => Ok(()),
             Err(e) => {
                 self.run.terminated = true;
-                let what = format!(
+                // The front end adds what the master may do next (FMI 2.0: read the last
+                // successful time; FMI 3.0: the FMU is put back as before the call).
+                let message = format!(
                     "the step from {} s to {} s was not completed: {e}",
                     Num(t),
                     Num(t_end)
                 );
-                let message = if ctx.api == "fmi2" {
-                    format!(
-                        "{what}. Outputs hold the last successful time {} s (fmi2GetRealStatus \
-                         fmi2LastSuccessfulTime); the simulation cannot go on (fmi2Terminated \
-                         is true)",
-                        Num(sim.time())
-                    )
-                } else {
-                    // The FMI 3.0 front end restores the instance from before the call
-                    // (fmi3Discard: "the FMU is in the same state as before the call").
-                    format!(
-                        "{what}. The FMU stays at {} s, as before the call: retry with a \
-                         smaller step or other inputs, restore an FMU state, or call \
-                         fmi3Terminate",
-                        Num(t)
-                    )
-                };
                 Err(FmiError { status: Status::Discard, message })
             }
         }
@@ -317,7 +273,7 @@ impl Pendulum {
     /// Co-Simulation instance running another `n_masses` does not have; they
     /// read as 0. Masters that read every variable after each step (libcosim
     /// does) must not be stopped by that.
-    pub fn get(&mut self, ctx: &Call, kind: Kind, vrs: &[u32], out: &mut [f64]) -> FmiResult {
+    pub fn get(&mut self, ctx: &Context, kind: Kind, vrs: &[u32], out: &mut [f64]) -> FmiResult {
         let mut indices = Vec::with_capacity(vrs.len());
         Self::resolve(kind, vrs, &mut indices)?;
         if self.run.stale {
@@ -379,7 +335,7 @@ impl Pendulum {
     /// [`Self::get`] converted for the master's type (`fmi2GetInteger`, `fmi3GetUInt64`, ...).
     pub fn get_as<T>(
         &mut self,
-        ctx: &Call,
+        ctx: &Context,
         kind: Kind,
         vrs: &[u32],
         out: &mut [T],
@@ -394,9 +350,10 @@ impl Pendulum {
     }
 
     /// Why `variable` cannot be set to `value` now, if it cannot.
-    fn check_set(&self, ctx: &Call, variable: &Variable, value: f64) -> Result<(), String> {
-        let initializing = matches!(ctx.phase, Phase::Instantiated | Phase::Initialization);
-        check_set(variable, value, initializing, ctx.api)?;
+    fn check_set(&self, ctx: &Context, variable: &Variable, value: f64) -> Result<(), String> {
+        let initializing =
+            matches!(ctx.phase, Phase::Instantiated | Phase::Configuration | Phase::Initialization);
+        check_set(variable, value, initializing, ctx)?;
         let name = variable.name;
         if variable.causality == Causality::Parameter {
             Parameters::check_value(variable.vr, value).map_err(|e| format!("{name} {e}"))?;
@@ -405,7 +362,7 @@ impl Pendulum {
     }
 
     /// `fmi2SetReal/Integer/Boolean`: all values are checked before any is set.
-    pub fn set(&mut self, ctx: &Call, kind: Kind, vrs: &[u32], values: &[f64]) -> FmiResult {
+    pub fn set(&mut self, ctx: &Context, kind: Kind, vrs: &[u32], values: &[f64]) -> FmiResult {
         let mut indices = Vec::with_capacity(vrs.len());
         Self::resolve(kind, vrs, &mut indices)?;
         for (&i, &value) in indices.iter().zip(values) {
@@ -414,7 +371,7 @@ impl Pendulum {
         for (&i, &value) in indices.iter().zip(values) {
             self.run.values.set_at(i, value);
         }
-        if ctx.phase.running() {
+        if running(ctx.phase) {
             self.apply_to_running_simulation(&indices);
         } else {
             self.run.stale = true;
@@ -453,7 +410,7 @@ impl Pendulum {
     /// `fmi2SetRealInputDerivatives`: first derivatives of `x` and `ψ`.
     pub fn set_input_derivatives(
         &mut self,
-        ctx: &Call,
+        ctx: &Context,
         vrs: &[u32],
         orders: &[i32],
         rates: &[f64],

@@ -18,13 +18,15 @@
 //!   completed step `fmi2CompletedIntegratorStep` (`fmi3...`) compares the locked
 //!   branches with the indicators and asks for a (step) event where they
 //!   disagree.
-//! - `n_masses` fixes the number of states: an FMI 2.0 ME instance accepts only the value
-//!   of its model description (`Pendulum::fixed_layout`); an FMI 3.0 one sets it in
-//!   Configuration Mode, and its counts follow.
+//! - `n_masses` fixes the number of states: a Model Exchange instance of the description with
+//!   scalars (FMI 2.0) accepts only the value of its model description
+//!   (`Pendulum::fixed_layout`); one with arrays (FMI 3.0) sets it in Configuration Mode, and
+//!   its counts follow.
 
-use super::{Call, FmiError, FmiResult, Interface, Pendulum, Phase, StateOrder, Status};
+use super::{FmiError, FmiResult, Interface, Pendulum, StateOrder, Status};
 use crate::model_description::{vr, Causality, Kind, Variable};
 use crate::simulation::Simulation;
+use fmi_export::model::{Context, Phase};
 
 /// `Ok` when an array of `n` elements matches the expected count of the instance running
 /// `n_masses`.
@@ -58,7 +60,7 @@ impl Pendulum {
     /// common to both interfaces).
     pub(super) fn check_set_model_exchange(
         &self,
-        ctx: &Call,
+        ctx: &Context,
         variable: &Variable,
         value: f64,
     ) -> Result<(), String> {
@@ -147,7 +149,7 @@ impl Pendulum {
     /// `fmi2NewDiscreteStates`, `fmi3UpdateDiscreteStates`: switches the segments whose
     /// elongation changed sign. Nothing else is discrete, so one call converges (no new
     /// iteration, no time event, states and nominals unchanged).
-    pub fn new_discrete_states(&mut self, ctx: &Call) -> FmiResult {
+    pub fn new_discrete_states(&mut self, ctx: &Context) -> FmiResult {
         let sim = self.current()?;
         let switched = sim.update_branches();
         let t = sim.time();
@@ -162,7 +164,7 @@ impl Pendulum {
     /// handled yet. That is a double crossing inside its step, or a root it
     /// located and will handle next (fmpy calls this at each root, before
     /// fmi2EnterEventMode): the event updates the branches.
-    pub fn completed_integrator_step(&mut self, ctx: &Call) -> FmiResult<(bool, bool)> {
+    pub fn completed_integrator_step(&mut self, ctx: &Context) -> FmiResult<(bool, bool)> {
         let missed = self.current()?.missed_switches();
         if missed > 0 {
             let t = self.simulation().time();

@@ -77,8 +77,7 @@ impl Target {
             // SAFETY: `c` is a live pendulum instance by the field's contract.
             state: |c| unsafe { (*c.cast::<Instance>()).state },
             model_exchange: true,
-            fmu_state: <Pendulum as fibre_pendulum::fmi2::Model>::CAPABILITIES
-                .can_get_and_set_fmu_state,
+            fmu_state: <Pendulum as fmi_export::Model>::CAPABILITIES.can_get_and_set_fmu_state,
         })
     }
 }

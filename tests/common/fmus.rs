@@ -9,7 +9,7 @@ use fibre_pendulum::fmi2::Pendulum;
 use fibre_pendulum::model_description::{self as pendulum_md, Variable};
 use fmi_export::fmi2::c_api::Api;
 use fmi_export::fmi2::instance::Instance;
-use fmi_export::fmi2::Model;
+use fmi_export::Model;
 use pd_controller::controller::{model_description as controller_md, PdController};
 use std::sync::OnceLock;
 

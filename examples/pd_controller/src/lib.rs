@@ -1,4 +1,4 @@
-//! PdController: an FMI 2.0 Co-Simulation FMU of a PD law with actuator saturation that
+//! PdController: an FMI 2.0 and FMI 3.0 Co-Simulation FMU of a PD law with actuator saturation that
 //! stabilises FibrePendulum through its input `x`, the common displacement of both anchors:
 //!
 //! ```text
@@ -68,14 +68,17 @@
 //! `examples/closed_loop.py` and checked by `tests/python/test_closed_loop.py`.
 //!
 //! The FMI layer is the workspace crate `fmi-export`: [`controller::PdController`] implements
-//! its model trait, and with the feature `export` this library's cdylib exports the FMI 2.0
-//! functions ([`fmi_export::export_fmi2!`]).
+//! version-neutral model trait, and with the feature `export` this library's cdylib exports
+//! the FMI 2.0 and the FMI 3.0 functions ([`fmi_export::export_fmi2!`],
+//! [`fmi_export::export_fmi3!`]; `PdController.fmu` and `PdController-fmi3.fmu`).
 #![deny(unsafe_op_in_unsafe_fn)]
 
 pub mod controller;
 
 #[cfg(feature = "export")]
 fmi_export::export_fmi2!(controller::PdController);
+#[cfg(feature = "export")]
+fmi_export::export_fmi3!(controller::PdController);
 
 /// The PD law with its actuator limit.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -8,13 +8,14 @@
 //! with the function name, what was wrong and how to fix it.
 #![allow(non_snake_case)]
 
-use super::instance::{with_instance, with_model, Instance};
+use super::instance::{with_instance, with_model, Instance, LAYOUT};
 use super::logger::Logger;
-use super::model::{state_format, Context, Model};
 use super::state_machine::{Call, Interface, ModelState};
 use super::types::*;
 use crate::c_args::{slice, slice_mut, string_arg};
 use crate::log_categories::Category;
+use crate::model::{state_format, Context, Model, StepOutcome};
+use crate::model_description::Num;
 use crate::status::{FmiError, FmiResult};
 use std::ffi::c_char;
 use std::panic::catch_unwind;
@@ -83,12 +84,13 @@ pub unsafe extern "C" fn fmi2Instantiate<M: Model>(
         }
         #[cfg(feature = "fault-injection")]
         crate::fault_injection::maybe_panic(logger.instance_name(), "fmi2Instantiate");
-        if guid.as_deref() != Some(M::GUID) {
+        let token = M::description(LAYOUT).token;
+        if guid.as_deref() != Some(token) {
             let g = guid.map_or("NULL".into(), |g| format!("\"{g}\""));
             return fail(format!(
                 "fmuGUID {g} does not match this binary's GUID \"{}\": the \
                  modelDescription.xml and the binary come from different builds",
-                M::GUID
+                token
             ));
         }
         let interface = match interface_of::<M>(fmu_type) {
@@ -111,10 +113,10 @@ pub unsafe extern "C" fn fmi2Instantiate<M: Model>(
         instance
             .logger
             .event(&format!("instantiated ({}, resources {resources})", interface.name()));
-        Some(Box::new(instance))
+        Some(instance)
     });
     match result {
-        Ok(Some(instance)) => Box::into_raw(instance).cast(),
+        Ok(Some(instance)) => instance.into_raw(),
         Ok(None) => std::ptr::null_mut(),
         // Masters often crash on a NULL they were not told about: log, then return NULL.
         Err(_) => {
@@ -305,7 +307,7 @@ pub unsafe extern "C" fn fmi2GetReal<M: Model>(
     value: *mut Fmi2Real,
 ) -> Fmi2Status {
     // SAFETY: forwarded FMI contract.
-    unsafe { get_values(c, Call::GetReal, vr, nvr, value, M::get_real, |v| v) }
+    unsafe { get_values(c, Call::GetReal, vr, nvr, value, M::get_float64, |v| v) }
 }
 
 /// # Safety
@@ -317,7 +319,7 @@ pub unsafe extern "C" fn fmi2GetInteger<M: Model>(
     value: *mut Fmi2Integer,
 ) -> Fmi2Status {
     // SAFETY: forwarded FMI contract.
-    unsafe { get_values(c, Call::GetInteger, vr, nvr, value, M::get_integer, |v| v) }
+    unsafe { get_values(c, Call::GetInteger, vr, nvr, value, M::get_int32, |v| v) }
 }
 
 /// # Safety
@@ -366,7 +368,7 @@ pub unsafe extern "C" fn fmi2SetReal<M: Model>(
     value: *const Fmi2Real,
 ) -> Fmi2Status {
     // SAFETY: forwarded FMI contract.
-    unsafe { set_values(c, Call::SetReal, vr, nvr, value, M::set_real, |v| v) }
+    unsafe { set_values(c, Call::SetReal, vr, nvr, value, M::set_float64, |v| v) }
 }
 
 /// # Safety
@@ -378,7 +380,7 @@ pub unsafe extern "C" fn fmi2SetInteger<M: Model>(
     value: *const Fmi2Integer,
 ) -> Fmi2Status {
     // SAFETY: forwarded FMI contract.
-    unsafe { set_values(c, Call::SetInteger, vr, nvr, value, M::set_integer, |v| v) }
+    unsafe { set_values(c, Call::SetInteger, vr, nvr, value, M::set_int32, |v| v) }
 }
 
 /// # Safety
@@ -462,7 +464,7 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives<M: Model>(
         let (vrs, orders, values) = unsafe {
             (slice(vr, nvr, "vr")?, slice(order, nvr, "order")?, slice(value, nvr, "value")?)
         };
-        m.set_real_input_derivatives(ctx, vrs, orders, values)
+        m.set_input_derivatives(ctx, vrs, orders, values)
     };
     // SAFETY: `c` is a live instance by the FMI contract.
     unsafe { with_model(c, Call::SetRealInputDerivatives, || format!("nvr = {nvr}"), body) }
@@ -482,7 +484,7 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives<M: Model>(
         let (vrs, orders, out) = unsafe {
             (slice(vr, nvr, "vr")?, slice(order, nvr, "order")?, slice_mut(value, nvr, "value")?)
         };
-        m.get_real_output_derivatives(ctx, vrs, orders, out)
+        m.get_output_derivatives(ctx, vrs, orders, out)
     };
     // SAFETY: `c` is a live instance by the FMI contract.
     unsafe { with_model(c, Call::GetRealOutputDerivatives, || format!("nvr = {nvr}"), body) }
@@ -501,7 +503,30 @@ pub unsafe extern "C" fn fmi2DoStep<M: Model>(
     let (t, h) = (current_communication_point, communication_step_size);
     let describe = || format!("currentCommunicationPoint = {t}, communicationStepSize = {h}");
     // SAFETY: `c` is a live instance by the FMI contract.
-    unsafe { with_model(c, Call::DoStep, describe, |m: &mut M, ctx| m.do_step(ctx, t, h)) }
+    unsafe { with_model(c, Call::DoStep, describe, |m: &mut M, ctx| step(m, ctx, t, h)) }
+}
+
+/// A step of the model; a Discard tells the master where the FMU stands (FMI 2.0.4 §4.2.3:
+/// the master reads `fmi2LastSuccessfulTime` and `fmi2Terminated`).
+fn step<M: Model>(m: &mut M, ctx: &Context, t: f64, h: f64) -> FmiResult {
+    match m.do_step(ctx, t, h) {
+        Ok(StepOutcome { .. }) => Ok(()),
+        Err(mut e) if e.status == Status::Discard => {
+            e.message = format!(
+                "{}. Outputs hold the last successful time {} s (fmi2GetRealStatus \
+                 fmi2LastSuccessfulTime){}",
+                e.message,
+                Num(m.last_successful_time()),
+                if m.is_terminated() {
+                    "; the simulation cannot go on (fmi2Terminated is true)"
+                } else {
+                    ""
+                }
+            );
+            Err(e)
+        }
+        Err(e) => Err(e),
+    }
 }
 
 /// # Safety
@@ -633,7 +658,19 @@ pub unsafe extern "C" fn fmi2NewDiscreteStates<M: Model>(
         if info.is_null() {
             return Err(FmiError::error("fmi2EventInfo pointer is NULL"));
         }
-        let event_info = m.new_discrete_states(ctx)?;
+        let d = m.update_discrete_states(ctx)?;
+        let event_info = EventInfo {
+            new_discrete_states_needed: to_fmi2_boolean(d.discrete_states_need_update),
+            terminate_simulation: to_fmi2_boolean(d.terminate_simulation),
+            nominals_of_continuous_states_changed: to_fmi2_boolean(
+                d.nominals_of_continuous_states_changed,
+            ),
+            values_of_continuous_states_changed: to_fmi2_boolean(
+                d.values_of_continuous_states_changed,
+            ),
+            next_event_time_defined: to_fmi2_boolean(d.next_event_time.is_some()),
+            next_event_time: d.next_event_time.unwrap_or(0.0),
+        };
         // SAFETY: non-null and writable by the FMI contract.
         unsafe { write_out(info, event_info) }
     };
@@ -723,7 +760,7 @@ pub unsafe extern "C" fn fmi2GetDerivatives<M: Model>(
     nx: usize,
 ) -> Fmi2Status {
     // SAFETY: forwarded FMI contract.
-    unsafe { fill(c, Call::GetDerivatives, derivatives, nx, M::get_derivatives) }
+    unsafe { fill(c, Call::GetDerivatives, derivatives, nx, M::get_continuous_state_derivatives) }
 }
 
 /// # Safety

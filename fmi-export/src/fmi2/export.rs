@@ -1,7 +1,7 @@
 //! [`export_fmi2!`](crate::export_fmi2): the `#[no_mangle]` FMI 2.0 functions of one model,
 //! and the one list of the signatures of the generic functions it forwards to.
 
-/// Exports the FMI 2.0 C API for the model type `$model` (a [`crate::fmi2::Model`]): one
+/// Exports the FMI 2.0 C API for the model type `$model` (a [`crate::Model`]): one
 /// `#[no_mangle] extern "C"` function per FMI 2.0 function, each forwarding to the generic
 /// function of the same name in [`crate::fmi2::c_api`]. Invoke it once, in the crate whose
 /// cdylib is the FMU's binary.

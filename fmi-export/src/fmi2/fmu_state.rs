@@ -2,7 +2,7 @@
 //! pointers, and their serialization.
 //!
 //! A snapshot is a clone of the model with the interface and the state-machine state. Its
-//! serialized form is the model's payload ([`Model::encode_state`](super::model::Model::encode_state)) after the interface
+//! serialized form is the model's payload ([`Model::encode_state`](crate::model::Model::encode_state)) after the interface
 //! (u8) and the state (u8, index into [`ModelState::ALL`]), in the frame of
 //! [`crate::state_codec`] (magic, version, GUID, checksum).
 

@@ -6,22 +6,48 @@
 //! `extern "C"`, failure log, transition); a panic sends the instance to the error state.
 
 use super::logger::Logger;
-use super::model::{Context, Model};
 use super::state_machine::{Call, Interface, ModelState};
 use super::types::{Fmi2Component, Fmi2Status};
+use crate::handle;
 use crate::log_categories::Category;
+use crate::model::{Context, Layout, Model, Phase, Spelling, VarType};
 use crate::status::{FmiResult, Status};
-use std::panic::{catch_unwind, AssertUnwindSafe};
 
-/// "FMI2INST": marks a live [`Instance`]; cleared when it is freed.
+/// "FMI2INST": marks a live [`Instance`] ([`crate::handle`]).
 const INSTANCE_TAG: u64 = 0x464d_4932_494e_5354;
 
+/// FMI 2.0 has no arrays: its description lists every element as a scalar.
+pub const LAYOUT: Layout = Layout::Scalars;
+
+/// The FMI 2.0 names of what a model's messages name.
+pub static SPELLING: Spelling = Spelling { prefix: "fmi2", standard: "FMI 2.0", type_name };
+
+/// The FMI 2.0 name of a variable type (Float64 is a Real, Int32 an Integer).
+fn type_name(ty: VarType) -> &'static str {
+    match ty {
+        VarType::Float32 | VarType::Float64 => "Real",
+        VarType::Boolean => "Boolean",
+        VarType::String => "String",
+        VarType::Binary | VarType::Clock => ty.name(),
+        _ => "Integer",
+    }
+}
+
+/// The phase of an FMI 2.0 state.
+fn phase(state: ModelState) -> Phase {
+    match state {
+        ModelState::Instantiated => Phase::Instantiated,
+        ModelState::InitializationMode => Phase::Initialization,
+        ModelState::StepComplete => Phase::Step,
+        ModelState::EventMode => Phase::Event,
+        ModelState::ContinuousTimeMode => Phase::ContinuousTime,
+        _ => Phase::Other,
+    }
+}
+
 /// One FMU instance: the model and what the layer keeps of it.
-#[repr(C)]
 #[derive(Debug)]
 pub struct Instance<M> {
-    /// [`INSTANCE_TAG`] while the instance lives (first, so it is found at the pointer).
-    tag: u64,
     pub logger: Logger,
     /// `fmuType` of `fmi2Instantiate`.
     pub interface: Interface,
@@ -36,11 +62,10 @@ pub struct Instance<M> {
 impl<M: Model> Instance<M> {
     pub fn new(logger: Logger, interface: Interface) -> Self {
         Self {
-            tag: INSTANCE_TAG,
             logger,
             interface,
             state: ModelState::Instantiated,
-            model: M::instantiate(interface),
+            model: M::instantiate(interface, LAYOUT),
             #[cfg(feature = "fault-injection")]
             fault_injected: false,
         }
@@ -48,19 +73,31 @@ impl<M: Model> Instance<M> {
 
     /// The model and the context its methods see.
     pub fn parts(&mut self) -> (&mut M, Context<'_>) {
-        let ctx = Context { logger: &self.logger, interface: self.interface, state: self.state };
+        let ctx = Context {
+            events: &self.logger,
+            interface: self.interface,
+            layout: LAYOUT,
+            phase: phase(self.state),
+            early_return_allowed: false,
+            spelling: &SPELLING,
+        };
         (&mut self.model, ctx)
+    }
+
+    /// The pointer handed to the master.
+    pub fn into_raw(self) -> Fmi2Component {
+        handle::into_raw(INSTANCE_TAG, self)
     }
 
     /// The instance behind a component pointer, `None` for NULL or a pointer that is not a
     /// live instance of this FMU.
     ///
     /// # Safety
-    /// `c` is NULL or points to readable memory of at least an `Instance<M>` that no one
+    /// `c` is NULL or points to readable memory of at least an instance handle that no one
     /// else accesses now (a pointer from `fmi2Instantiate` not yet freed).
     pub unsafe fn from_component<'a>(c: Fmi2Component) -> Option<&'a mut Self> {
-        // SAFETY: NULL or a live, unaliased instance by the contract of this function.
-        unsafe { c.cast::<Self>().as_mut() }.filter(|i| i.tag == INSTANCE_TAG)
+        // SAFETY: forwarded contract.
+        unsafe { handle::get(c, INSTANCE_TAG) }
     }
 
     /// Frees an instance from `fmi2Instantiate`.
@@ -69,11 +106,7 @@ impl<M: Model> Instance<M> {
     /// `c` is NULL or a live instance of this FMU, not used afterwards.
     pub unsafe fn free(c: Fmi2Component) {
         // SAFETY: forwarded contract.
-        let Some(instance) = (unsafe { Self::from_component(c) }) else { return };
-        instance.tag = 0;
-        // SAFETY: created by Box::into_raw in fmi2Instantiate, freed once (tag cleared).
-        let instance = unsafe { Box::from_raw(c.cast::<Self>()) };
-        let _ = catch_unwind(AssertUnwindSafe(move || drop(instance)));
+        unsafe { handle::free::<Self>(c, INSTANCE_TAG) };
     }
 }
 

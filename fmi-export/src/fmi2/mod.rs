@@ -5,8 +5,5 @@ mod export;
 pub mod fmu_state;
 pub mod instance;
 pub mod logger;
-pub mod model;
 pub mod state_machine;
 pub mod types;
-
-pub use model::{no_variables_of, Capabilities, Context, Model};

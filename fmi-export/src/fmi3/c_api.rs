@@ -10,13 +10,13 @@
 // The signatures are those of fmi3Functions.h (and their shared bodies take them on).
 #![allow(clippy::too_many_arguments)]
 
-use super::instance::{with_instance, with_model, Instance};
+use super::instance::{with_instance, with_model, Instance, LAYOUT};
 use super::logger::Logger;
-use super::model::{state_format, Context, Model, VariableInfo};
 use super::state_machine::{Call, Interface, ModelState, VarType};
 use super::types::*;
 use crate::c_args::{array, array_mut, c_string, string_arg};
-use crate::model_description::Variability;
+use crate::model::{state_format, Context, Model, Phase, VariableInfo};
+use crate::model_description::{Num, Variability};
 use crate::status::{FmiError, FmiResult};
 use std::ffi::c_char;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -75,12 +75,13 @@ unsafe fn instantiate<M: Model>(
         }
         #[cfg(feature = "fault-injection")]
         crate::fault_injection::maybe_panic(logger.instance_name(), function);
-        if token.as_deref() != Some(M::INSTANTIATION_TOKEN) {
+        let expected = M::description(LAYOUT).token;
+        if token.as_deref() != Some(expected) {
             let t = token.map_or("NULL".into(), |t| format!("\"{t}\""));
             return fail(format!(
                 "instantiationToken {t} does not match this binary's \"{}\": the \
                  modelDescription.xml and the binary come from different builds",
-                M::INSTANTIATION_TOKEN
+                expected
             ));
         }
         let interface = match interface {
@@ -317,7 +318,8 @@ pub unsafe extern "C" fn fmi3EnterInitializationMode<M: Model>(
     let describe = || format!("tolerance = {tol:?}, startTime = {start_time}, stopTime = {stop:?}");
     let body = |m: &mut M, ctx: &Context| {
         experiment(tol, start_time, stop)?;
-        m.enter_initialization_mode(ctx, tol, start_time, stop)
+        m.setup_experiment(ctx, tol, start_time, stop)?;
+        m.enter_initialization_mode(ctx)
     };
     // SAFETY: `instance` is a live instance by the FMI contract.
     unsafe { with_model(instance, Call::EnterInitializationMode, describe, body) }
@@ -366,13 +368,13 @@ pub unsafe extern "C" fn fmi3EnterConfigurationMode<M: Model>(
 ) -> Fmi3Status {
     let body = |m: &mut M, ctx: &Context| {
         let c = M::CAPABILITIES;
-        if ctx.state == ModelState::Instantiated && !c.has_structural_parameters {
+        if ctx.phase == Phase::Instantiated && !c.has_structural_parameters {
             return Err(FmiError::error(
                 "this FMU has no structural parameters, so Configuration Mode must not be \
                  entered (FMI 3.0 section 2.3.6)",
             ));
         }
-        if ctx.state != ModelState::Instantiated && !c.has_tunable_structural_parameters {
+        if ctx.phase != Phase::Instantiated && !c.has_tunable_structural_parameters {
             return Err(FmiError::error(
                 "this FMU has no tunable structural parameters, so Reconfiguration Mode must \
                  not be entered (FMI 3.0 section 2.3.7); set structural parameters in \
@@ -416,17 +418,17 @@ fn check_count(infos: &[VariableInfo], vrs: &[u32], n: usize, what: &str) -> Fmi
 /// `Err` for a value reference that may not be set in `state` because of what it is: only
 /// structural parameters in Configuration Mode (§2.3.6), only tunable ones in Reconfiguration
 /// Mode (§2.3.7), and structural parameters in no other state.
-fn check_settable(state: ModelState, infos: &[VariableInfo], vrs: &[u32]) -> FmiResult {
+fn check_settable(phase: Phase, infos: &[VariableInfo], vrs: &[u32]) -> FmiResult {
     for (info, vr) in infos.iter().zip(vrs) {
-        let refusal = match (state, info.structural_parameter) {
-            (ModelState::ConfigurationMode, None) => Some(
+        let refusal = match (phase, info.structural_parameter) {
+            (Phase::Configuration, None) => Some(
                 "is not a structural parameter: only structural parameters can be set in \
                  Configuration Mode (FMI 3.0 section 2.3.6); set it after \
                  fmi3ExitConfigurationMode",
             ),
-            (ModelState::ConfigurationMode, Some(_)) => None,
-            (ModelState::ReconfigurationMode, Some(Variability::Tunable)) => None,
-            (ModelState::ReconfigurationMode, _) => Some(
+            (Phase::Configuration, Some(_)) => None,
+            (Phase::Reconfiguration, Some(Variability::Tunable)) => None,
+            (Phase::Reconfiguration, _) => Some(
                 "is not a tunable structural parameter: only those can be set in \
                  Reconfiguration Mode (FMI 3.0 section 2.3.7)",
             ),
@@ -510,7 +512,7 @@ unsafe fn set_values<M: Model, T: Copy + std::fmt::Debug, U>(
         let (vrs, values) = arrays.clone()?;
         if let Some(infos) = infos(m, ty, vrs) {
             check_count(&infos, vrs, n_values, "nValues")?;
-            check_settable(ctx.state, &infos, vrs)?;
+            check_settable(ctx.phase, &infos, vrs)?;
         }
         let values = values.iter().map(|&v| convert(v)).collect::<Result<Vec<U>, _>>()?;
         set(m, ctx, vrs, &values)
@@ -701,7 +703,7 @@ pub unsafe extern "C" fn fmi3SetBinary<M: Model>(
         };
         if let Some(infos) = infos(m, VarType::Binary, vrs) {
             check_count(&infos, vrs, n_values, "nValues")?;
-            check_settable(ctx.state, &infos, vrs)?;
+            check_settable(ctx.phase, &infos, vrs)?;
         }
         let value = |(&n, &p): (&usize, &Fmi3Binary)| {
             // SAFETY: each value holds its size in bytes by the FMI contract.
@@ -725,10 +727,10 @@ unsafe fn clock_access<M: Model>(
     vr: *const Fmi3ValueReference,
     nvr: usize,
 ) -> Fmi3Status {
-    let body = |_: &mut M, _: &Context| {
+    let body = |_: &mut M, ctx: &Context| {
         // SAFETY: `vr` holds `nvr` references by the FMI contract.
         let vrs = unsafe { array(vr, nvr, "valueReferences", "nValueReferences") }?;
-        super::model::no_variables_of(VarType::Clock, vrs)
+        crate::model::no_variables_of(ctx, VarType::Clock, vrs)
     };
     // SAFETY: forwarded contract.
     unsafe { with_model(instance, call, || format!("nValueReferences = {nvr}"), body) }
@@ -1035,7 +1037,7 @@ pub unsafe extern "C" fn fmi3EnterContinuousTimeMode<M: Model>(
 /// `instance` is NULL or a live instance; both out pointers NULL or writable.
 pub unsafe extern "C" fn fmi3CompletedIntegratorStep<M: Model>(
     instance: Fmi3Instance,
-    no_set_fmu_state_prior_to_current_point: Fmi3Boolean,
+    _no_set_fmu_state_prior_to_current_point: Fmi3Boolean,
     enter_event_mode: *mut Fmi3Boolean,
     terminate_simulation: *mut Fmi3Boolean,
 ) -> Fmi3Status {
@@ -1043,8 +1045,7 @@ pub unsafe extern "C" fn fmi3CompletedIntegratorStep<M: Model>(
         if enter_event_mode.is_null() || terminate_simulation.is_null() {
             return Err(FmiError::error("enterEventMode or terminateSimulation is NULL"));
         }
-        let (enter, terminate) =
-            m.completed_integrator_step(ctx, no_set_fmu_state_prior_to_current_point)?;
+        let (enter, terminate) = m.completed_integrator_step(ctx)?;
         // SAFETY: non-null and writable by the FMI contract.
         unsafe {
             write_out(enter_event_mode, enter, "enterEventMode")?;
@@ -1266,7 +1267,7 @@ pub unsafe extern "C" fn fmi3DoStep<M: Model>(
     instance: Fmi3Instance,
     current_communication_point: Fmi3Float64,
     communication_step_size: Fmi3Float64,
-    no_set_fmu_state_prior_to_current_point: Fmi3Boolean,
+    _no_set_fmu_state_prior_to_current_point: Fmi3Boolean,
     event_handling_needed: *mut Fmi3Boolean,
     terminate_simulation: *mut Fmi3Boolean,
     early_return: *mut Fmi3Boolean,
@@ -1303,9 +1304,18 @@ pub unsafe extern "C" fn fmi3DoStep<M: Model>(
         }
         let early_allowed = i.early_return_allowed;
         let (model, ctx) = i.parts();
-        let outcome = match model.do_step(&ctx, t, h, no_set_fmu_state_prior_to_current_point) {
+        // A discarded step leaves the FMU as it was before the call (§4.2.1): from this copy.
+        let before = model.clone();
+        let outcome = match model.do_step(&ctx, t, h) {
             Ok(outcome) => outcome,
-            Err(e) if e.status == Status::Discard => {
+            Err(mut e) if e.status == Status::Discard => {
+                *model = before;
+                e.message = format!(
+                    "{}. The FMU stays at {} s, as before the call: retry with a smaller step \
+                     or other inputs, restore an FMU state, or call fmi3Terminate",
+                    e.message,
+                    Num(t)
+                );
                 // The FMU stayed at `t`: the out-arguments say so (§4.2.1).
                 // SAFETY: all four non-null (checked) and writable by the FMI contract.
                 unsafe {

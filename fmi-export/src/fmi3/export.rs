@@ -1,7 +1,7 @@
 //! [`export_fmi3!`](crate::export_fmi3): the `#[no_mangle]` FMI 3.0 functions of one model,
 //! and the one list of the signatures of the generic functions it forwards to.
 
-/// Exports the FMI 3.0 C API for the model type `$model` (a [`crate::fmi3::Model`]): one
+/// Exports the FMI 3.0 C API for the model type `$model` (a [`crate::Model`]): one
 /// `#[no_mangle] extern "C"` function per function of `fmi3Functions.h` (all 75), each
 /// forwarding to the generic function of the same name in [`crate::fmi3::c_api`]. Invoke it
 /// once, in the crate whose cdylib is the FMU's binary; it can stand beside

@@ -3,7 +3,7 @@
 //!
 //! A snapshot is a clone of the model with the interface and the state-machine state. Its
 //! serialized form is the interface (u8), the state (u8, index into [`ModelState::ALL`]) and
-//! the model's payload ([`Model::encode_state`](super::model::Model::encode_state)) in the frame of [`crate::state_codec`]
+//! the model's payload ([`Model::encode_state`](crate::model::Model::encode_state)) in the frame of [`crate::state_codec`]
 //! (magic, version, instantiation token, checksum).
 
 use super::state_machine::{Interface, ModelState};

@@ -5,16 +5,37 @@
 //! `extern "C"`, failure log, transition); a panic sends the instance to Terminated (§2.3.1).
 
 use super::logger::Logger;
-use super::model::{Context, Model};
 use super::state_machine::{Call, Interface, ModelState};
 use super::types::{Fmi3Instance, Fmi3Status};
 use crate::handle;
 use crate::log_categories::Category;
+use crate::model::{Context, Layout, Model, Phase, Spelling, VarType};
 use crate::status::{FmiResult, Status};
 use std::ffi::CString;
 
 /// "FMI3INST": marks a live [`Instance`].
 const INSTANCE_TAG: u64 = 0x464d_4933_494e_5354;
+
+/// FMI 3.0 arrays are array variables.
+pub const LAYOUT: Layout = Layout::Arrays;
+
+/// The FMI 3.0 names of what a model's messages name.
+pub static SPELLING: Spelling =
+    Spelling { prefix: "fmi3", standard: "FMI 3.0", type_name: VarType::name };
+
+/// The phase of an FMI 3.0 state.
+fn phase(state: ModelState) -> Phase {
+    match state {
+        ModelState::Instantiated => Phase::Instantiated,
+        ModelState::ConfigurationMode => Phase::Configuration,
+        ModelState::ReconfigurationMode => Phase::Reconfiguration,
+        ModelState::InitializationMode => Phase::Initialization,
+        ModelState::StepMode => Phase::Step,
+        ModelState::EventMode => Phase::Event,
+        ModelState::ContinuousTimeMode => Phase::ContinuousTime,
+        _ => Phase::Other,
+    }
+}
 
 /// One FMU instance: the model and what the layer keeps of it.
 #[derive(Debug)]
@@ -44,7 +65,7 @@ impl<M: Model> Instance<M> {
             logger,
             interface,
             state: ModelState::Instantiated,
-            model: M::instantiate(interface),
+            model: M::instantiate(interface, LAYOUT),
             early_return_allowed,
             first_step_size: None,
             strings: Vec::new(),
@@ -57,10 +78,12 @@ impl<M: Model> Instance<M> {
     /// The model and the context its methods see.
     pub fn parts(&mut self) -> (&mut M, Context<'_>) {
         let ctx = Context {
-            logger: &self.logger,
+            events: &self.logger,
             interface: self.interface,
-            state: self.state,
+            layout: LAYOUT,
+            phase: phase(self.state),
             early_return_allowed: self.early_return_allowed,
+            spelling: &SPELLING,
         };
         (&mut self.model, ctx)
     }

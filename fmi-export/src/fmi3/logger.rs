@@ -80,3 +80,9 @@ impl Logger {
         self.log(Status::Ok, Category::Events, message);
     }
 }
+
+impl crate::model::Events for Logger {
+    fn event(&self, message: &str) {
+        Logger::event(self, message);
+    }
+}

@@ -6,14 +6,9 @@ mod export;
 pub mod fmu_state;
 pub mod instance;
 pub mod logger;
-pub mod model;
 pub mod state_machine;
 #[cfg(feature = "testkit")]
 pub mod testkit;
 pub mod types;
 
-pub use model::{
-    no_variables_of, Capabilities, Context, Dependency, DiscreteStates, Model, StepOutcome,
-    VariableInfo,
-};
 pub use state_machine::{Call, Interface, ModelState, VarType};

@@ -18,9 +18,10 @@
 use fmi_export::fmi3::c_api::Api;
 use fmi_export::fmi3::instance::Instance;
 use fmi_export::fmi3::types::*;
-use fmi_export::fmi3::{
-    Capabilities, Context, Dependency, DiscreteStates, Interface, Model, ModelState, StepOutcome,
-    VarType, VariableInfo,
+use fmi_export::fmi3::{Interface, ModelState, VarType};
+use fmi_export::model::{
+    Capabilities, Context, Dependency, Description, DiscreteStates, Layout, Model, StepOutcome,
+    VariableInfo,
 };
 use fmi_export::model_description::Variability;
 use fmi_export::state_codec::{Reader, Writer};
@@ -64,7 +65,6 @@ impl Decay {
 }
 
 impl Model for Decay {
-    const INSTANTIATION_TOKEN: &'static str = TOKEN;
     const LOG_CATEGORIES: &'static [&'static str] =
         &["logEvents", "logStatusWarning", "logStatusDiscard", "logStatusError", "logCalls"];
     const CAPABILITIES: Capabilities = Capabilities {
@@ -77,8 +77,16 @@ impl Model for Decay {
         ..Capabilities::basic(true, true)
     };
 
-    fn instantiate(_: Interface) -> Self {
+    fn description(_: Layout) -> Description {
+        Description { token: TOKEN, state_magic: b"FMI3STAT" }
+    }
+
+    fn instantiate(_: Interface, _: Layout) -> Self {
         Decay { n: 2, k: 1.0, x: vec![1.0; 2], t: 0.0, steps: 0, frozen: false }
+    }
+
+    fn last_successful_time(&self) -> f64 {
+        self.t
     }
 
     fn variable_info(&self, ty: VarType, vr: u32) -> Option<VariableInfo> {
@@ -100,7 +108,7 @@ impl Model for Decay {
         Ok(())
     }
 
-    fn enter_initialization_mode(
+    fn setup_experiment(
         &mut self,
         _: &Context,
         _: Option<f64>,
@@ -108,6 +116,10 @@ impl Model for Decay {
         _: Option<f64>,
     ) -> FmiResult {
         self.t = start_time;
+        Ok(())
+    }
+
+    fn enter_initialization_mode(&mut self, _: &Context) -> FmiResult {
         Ok(())
     }
 
@@ -232,14 +244,14 @@ impl Model for Decay {
         Ok(DiscreteStates::default())
     }
 
-    fn completed_integrator_step(&mut self, _: &Context, _: bool) -> FmiResult<(bool, bool)> {
+    fn completed_integrator_step(&mut self, _: &Context) -> FmiResult<(bool, bool)> {
         self.steps += 1;
         Ok((false, false))
     }
 
     /// Steps longer than 1 s are discarded (the FMU stays at `t`): the Discard path. Test
     /// hooks: `k = PANIC_K` panics, `k = FATAL_K` answers fmi3Fatal.
-    fn do_step(&mut self, _: &Context, t: f64, h: f64, _: bool) -> FmiResult<StepOutcome> {
+    fn do_step(&mut self, _: &Context, t: f64, h: f64) -> FmiResult<StepOutcome> {
         if self.k == PANIC_K {
             panic!("Decay: k = {PANIC_K} panics (test hook)");
         }
@@ -318,7 +330,7 @@ impl Model for Decay {
         Ok(())
     }
 
-    fn decode_state(r: &mut Reader, _: Interface, _: ModelState) -> Result<Self, String> {
+    fn decode_state(r: &mut Reader, _: Interface, _: Layout) -> Result<Self, String> {
         let n = r.u64()?;
         let k = r.f64()?;
         let x = r.f64s(n as usize, "x")?;

@@ -1,7 +1,9 @@
-//! The variables of the FMI 3.0 description and where their values come from.
+//! The variables of the description with arrays ([`Layout::Arrays`], the FMI 3.0 FMU's) and
+//! where their values come from; the description with scalars only ([`Layout::Scalars`])
+//! is the table of [`crate::model_description`].
 //!
-//! `build/fmi3.rs` generates the description from the FMI 2.0 one and the tables included
-//! here: every FMI 2.0 variable keeps its value reference, except the per-mass scalars
+//! `build/fmi3.rs` generates the arrays' description from the scalar one and the tables
+//! included here: every FMI 2.0 variable keeps its value reference, except the per-mass scalars
 //! ([`FMI2_ELEMENTS`]), which become the arrays [`ARRAYS`] of size `n_masses` (the current
 //! value of the structural parameter). For `n_masses` = 0 the arrays are empty (zero-size
 //! arrays, FMI 3.0 §2.4.7.7): massless fibres have no point masses, and the straight
@@ -14,8 +16,9 @@
 //! - `fibre<f>.elongation_D` and `fibre<f>.elongation`: the event indicators, the elongation
 //!   `l − l0` of the segment at D and of the segments from mass j towards the anchor.
 
-use crate::model_description::{index_of, Kind, Variable, CONTINUOUS_STATES, VARIABLES};
-use crate::simulation::Simulation;
+use crate::model_description::{index_of, vr, Kind, Variable, CONTINUOUS_STATES, VARIABLES};
+use crate::simulation::{Simulation, StateOrder};
+use fmi_export::model::{Layout, VarType};
 
 /// What an array holds, per point mass of its fibre.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -44,11 +47,12 @@ pub struct Array {
 
 include!(concat!(env!("OUT_DIR"), "/fmi3_description.rs"));
 
-/// A `Float64` variable of the FMI 3.0 description.
+/// A `Float64` variable of a description.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Float64 {
-    /// An FMI 2.0 `Real` scalar with the same value reference (index into [`VARIABLES`]).
-    Scalar(usize),
+    /// A `Real` scalar of [`VARIABLES`] (for [`Layout::Scalars`]: any value reference, which
+    /// the scalar table then resolves or refuses).
+    Scalar,
     /// The independent variable `time`.
     Time,
     /// `fibre<f>.elongation_D` of fibre `f`.
@@ -56,8 +60,12 @@ pub enum Float64 {
     Array(&'static Array),
 }
 
-/// The `Float64` variable with value reference `vr`, if there is one.
-pub fn float64(vr: u32) -> Option<Float64> {
+/// The `Float64` variable with value reference `vr` of the description of `layout`, if there
+/// is one.
+pub fn float64(layout: Layout, vr: u32) -> Option<Float64> {
+    if layout == Layout::Scalars {
+        return Some(Float64::Scalar);
+    }
     if let Some(a) = ARRAYS.iter().find(|a| a.vr == vr) {
         return Some(Float64::Array(a));
     }
@@ -67,7 +75,30 @@ pub fn float64(vr: u32) -> Option<Float64> {
     if let Some(f) = ELONGATION_D.iter().position(|&r| r == vr) {
         return Some(Float64::ElongationD(f));
     }
-    scalar(Kind::Real, vr).map(Float64::Scalar)
+    scalar(Kind::Real, vr).map(|_| Float64::Scalar)
+}
+
+/// Whether the description of `layout` declares every one of `vrs` as a scalar of type `ty`
+/// (FMI 2.0 kind `kind`), else the first that it does not: with arrays, `n_masses` is a
+/// UInt64 and the per-mass scalars are array elements. With scalars, the table decides.
+pub fn undeclared(layout: Layout, ty: VarType, kind: Kind, vrs: &[u32]) -> Option<u32> {
+    let declared = |r: u32| match ty {
+        VarType::UInt64 => r == vr::N_MASSES,
+        _ => scalar(kind, r).is_some() && !(kind == Kind::Integer && r == vr::N_MASSES),
+    };
+    match layout {
+        Layout::Scalars => None,
+        Layout::Arrays => vrs.iter().copied().find(|&r| !declared(r)),
+    }
+}
+
+/// The order of the continuous states in the description of `layout`: per mass (scalars) or
+/// per array (its `ContinuousStateDerivative` elements, arrays row-major).
+pub fn state_order(layout: Layout) -> StateOrder {
+    match layout {
+        Layout::Scalars => StateOrder::PerMass,
+        Layout::Arrays => StateOrder::PerArray,
+    }
 }
 
 /// The FMI 2.0 scalar of `kind` with value reference `vr` that the FMI 3.0 description keeps
@@ -90,9 +121,13 @@ pub fn array_values(sim: &Simulation, array: &Array) -> Vec<f64> {
     }
 }
 
-/// The `nominal` attributes of the continuous states in the FMI 3.0 order for `n_masses`
-/// point masses per fibre: φ, ω, then per fibre the arrays x, y, v_x, v_y.
-pub fn state_nominals(n_masses: usize) -> Vec<f64> {
+/// The `nominal` attributes of the continuous states for `n_masses` point masses per fibre
+/// (scalars: the described layout's states; arrays: φ, ω, then per fibre the arrays x, y,
+/// v_x, v_y).
+pub fn state_nominals(layout: Layout, n_masses: usize) -> Vec<f64> {
+    if layout == Layout::Scalars {
+        return CONTINUOUS_STATES.iter().map(|s| s.nominal).collect();
+    }
     let mut out: Vec<f64> = CONTINUOUS_STATES[..2].iter().map(|s| s.nominal).collect();
     for fibre in 0..2 {
         for k in 0..4 {
