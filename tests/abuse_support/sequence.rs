@@ -75,7 +75,7 @@ impl Target {
             variables: md::VARIABLES,
             log_categories: md::LOG_CATEGORIES,
             // SAFETY: `c` is a live pendulum instance by the field's contract.
-            state: |c| unsafe { (*c.cast::<Instance>()).state },
+            state: |c| unsafe { Instance::from_component(c) }.expect("live").state,
             model_exchange: true,
             fmu_state: <Pendulum as fmi_export::Model>::CAPABILITIES.can_get_and_set_fmu_state,
         })
