@@ -72,7 +72,7 @@ fn sources(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
 #[test]
 fn every_unsafe_block_of_the_fmi_code_has_a_safety_comment() {
     let mut files = Vec::new();
-    for dir in ["src/fmi2", "fmi-export/src", "examples/pd_controller/src"] {
+    for dir in ["src", "fmi-export/src", "examples/pd_controller/src"] {
         sources(&Path::new(env!("CARGO_MANIFEST_DIR")).join(dir), &mut files);
     }
     let (mut blocks, mut missing) = (0, Vec::new());
