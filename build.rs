@@ -26,10 +26,15 @@
 //! `vr::NAME` constant per variable, the variable table and the continuous
 //! states; `$OUT_DIR/layout.rs` adds `N_MASSES`. The library includes both, so
 //! the binary's tables and the packaged XML come from one generation step and
-//! cannot disagree.
+//! cannot disagree. The FMU's icon, drawn from the same XML, goes to
+//! `$OUT_DIR/fmu/icon.png` (`build/icon.rs`; fmu-build packages it).
 
 #[path = "build/fmi3.rs"]
 mod fmi3;
+#[path = "build/icon.rs"]
+mod icon;
+#[path = "build/png.rs"]
+mod png;
 
 #[path = "src/physics/parameters/calculated.rs"]
 mod calculated;
@@ -280,6 +285,8 @@ fn main() {
     println!("cargo:rerun-if-changed={XML}");
     println!("cargo:rerun-if-changed=build.rs");
     println!("cargo:rerun-if-changed=build/fmi3.rs");
+    println!("cargo:rerun-if-changed=build/icon.rs");
+    println!("cargo:rerun-if-changed=build/png.rs");
     for declarations in [
         "model_structure.rs",
         "outputs/declaration.rs",
@@ -308,6 +315,10 @@ fn main() {
     let desc = fmi_codegen::generate(&text, &out_dir);
     fmi3::write(&complete(&source, default_n), &out_dir); // the FMI 3.0 description, any n
     check(&desc, n);
+    let geometry = icon::geometry(&desc.variables).unwrap_or_else(|e| panic!("the icon: {e}"));
+    fs::create_dir_all(out_dir.join("fmu")).expect("cannot create $OUT_DIR/fmu");
+    fs::write(out_dir.join("fmu/icon.png"), icon::render(&geometry))
+        .expect("cannot write the icon");
     let layout = format!(
         "/// `n_masses` of the described state layout (the build's start value).\n\
          pub const N_MASSES: usize = {n};\n"

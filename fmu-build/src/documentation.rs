@@ -1,17 +1,21 @@
-//! The FMU's documentation (`documentation/index.html`) and the inputs of its icon, generated from
-//! the same modelDescription.xml that is packaged, so neither can drift from it. The prose that
-//! is not in the XML (the system, its equations, the citation) is kept in `fmu-build/doc/`.
+//! The FMU's documentation (`documentation/index.html`), generated from the same
+//! modelDescription.xml that is packaged, so it cannot drift from it. The prose that is not in
+//! the XML (what the model is, how to cite it) comes from the model package's assets
+//! (`fmu/model.html`, `fmu/citation.html`: [`Prose`]).
 
 use crate::error::{Context, Error, Result};
-use crate::icon::Geometry;
 use quick_xml::events::{BytesStart, Event};
 use quick_xml::Reader;
 use std::fmt::Write;
 
-/// What the model is and its equations: static HTML, inserted as it stands.
-const SYSTEM_HTML: &str = include_str!("../doc/model.html");
-/// How to cite the paper the model comes from.
-const CITATION_HTML: &str = include_str!("../doc/citation.html");
+/// The model package's static HTML, inserted as it stands (without a leading comment).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Prose<'a> {
+    /// What the model is: after the identity table.
+    pub model: &'a str,
+    /// How to cite it: after the capability flags.
+    pub citation: &'a str,
+}
 
 /// An element's attributes in document order, unescaped.
 type Attributes = Vec<(String, String)>;
@@ -21,6 +25,7 @@ type Attributes = Vec<(String, String)>;
 pub struct Description {
     model: Attributes,
     co_simulation: Attributes,
+    model_exchange: bool,
     experiment: Attributes,
     units: Vec<Unit>,
     pub variables: Vec<Variable>,
@@ -67,11 +72,6 @@ impl Variable {
     fn attribute(&self, name: &str) -> Option<&str> {
         get(&self.typed, name)
     }
-
-    /// The start value as a number, if it has one.
-    fn start(&self) -> Option<f64> {
-        self.attribute("start")?.trim().parse().ok()
-    }
 }
 
 impl Description {
@@ -96,6 +96,7 @@ impl Description {
             match tag.as_ref() {
                 b"fmiModelDescription" => description.model = attributes(element)?,
                 b"CoSimulation" => description.co_simulation = attributes(element)?,
+                b"ModelExchange" => description.model_exchange = true,
                 b"DefaultExperiment" => description.experiment = attributes(element)?,
                 b"Unit" => description.units.push(Unit {
                     name: get(&attributes(element)?, "name").unwrap_or_default().to_owned(),
@@ -150,51 +151,39 @@ impl Description {
         get(&self.model, name).unwrap_or_default()
     }
 
-    fn variable(&self, name: &str) -> Option<&Variable> {
-        self.variables.iter().find(|v| v.name == name)
-    }
-
-    /// The icon's geometry: the start values of `a`, `d`, `l` and `n_masses`.
-    pub fn geometry(&self) -> Result<Geometry> {
-        let start = |name: &str| {
-            self.variable(name).and_then(Variable::start).filter(|x| x.is_finite()).ok_or_else(
-                || Error::new(format!("no variable {name:?} with a numeric start value")),
-            )
-        };
-        let (a, d, l) = (start("a")?, start("d")?, start("l")?);
-        if !(a > 0.0 && l > 0.0 && (0.0..=l).contains(&d)) {
-            return Err(Error::new(format!("cannot draw a = {a}, d = {d}, l = {l}")));
-        }
-        let n = start("n_masses")?;
-        if !(0.0..=1000.0).contains(&n) || n.fract() != 0.0 {
-            return Err(Error::new(format!("cannot draw n_masses = {n}")));
-        }
-        Ok(Geometry { a, d, l, n_masses: n as u32 })
-    }
-
     /// The complete, self-contained page; `icon` (a PNG) is embedded as a data URI.
-    pub fn html(&self, icon: &[u8]) -> String {
+    pub fn html(&self, icon: Option<&[u8]>, prose: Prose) -> String {
         let name = escape(self.model("modelName"));
+        let kinds = match (self.model_exchange, self.co_simulation.is_empty()) {
+            (true, false) => "Model Exchange and Co-Simulation",
+            (true, true) => "Model Exchange",
+            (false, _) => "Co-Simulation",
+        };
+        let icon = icon.map_or_else(String::new, |icon| {
+            format!(
+                "<img class=\"icon\" alt=\"The system at its default geometry\" width=\"128\" \
+                 height=\"128\" src=\"data:image/png;base64,{}\"/>\n",
+                base64(icon)
+            )
+        });
         let mut html = String::new();
         let w = &mut html;
         let _ = write!(
             w,
             "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n\
              <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"/>\n\
-             <title>{name}: FMI 2.0 FMU (Model Exchange and Co-Simulation)</title>\n<style>{STYLE}</style>\n\
-             </head>\n<body>\n<header>\n<img class=\"icon\" alt=\"The system at its default \
-             geometry\" width=\"128\" height=\"128\" src=\"data:image/png;base64,{}\"/>\n\
-             <h1>{name}</h1>\n<p class=\"lead\">{}</p>\n</header>\n",
-            base64(icon),
+             <title>{name}: FMI 2.0 FMU ({kinds})</title>\n<style>{STYLE}</style>\n\
+             </head>\n<body>\n<header>\n{icon}<h1>{name}</h1>\n<p class=\"lead\">{}</p>\n\
+             </header>\n",
             escape(self.model("description")),
         );
         self.write_identity(w);
-        w.push_str(without_leading_comment(SYSTEM_HTML));
+        w.push_str(without_leading_comment(prose.model));
         self.write_variables(w);
         self.write_units(w);
         self.write_experiment(w);
         self.write_capabilities(w);
-        w.push_str(without_leading_comment(CITATION_HTML));
+        w.push_str(without_leading_comment(prose.citation));
         let _ = write!(
             w,
             "<footer>Generated by {} from modelDescription.xml.</footer>\n</body>\n</html>\n",
@@ -401,7 +390,7 @@ mod tests {
         let description = project();
         let parsed: Vec<_> = description.variables.iter().map(|v| v.name.clone()).collect();
         assert_eq!(parsed, names);
-        let html = description.html(b"png");
+        let html = description.html(Some(b"png"), PROSE);
         for (index, name) in names.iter().enumerate() {
             let row = format!(
                 "<tr id=\"var-{}\"><td>{}</td><td><code>{}</code></td>",
@@ -419,34 +408,45 @@ mod tests {
         assert!(html.contains("(d &lt;= l)"), "descriptions are unescaped, then escaped again");
     }
 
+    const PROSE: Prose = Prose {
+        model: "<!-- a note -->\n<section id=\"system\">\n<p>What it is.</p>\n</section>\n",
+        citation: "<section id=\"citation\"><p>Cite it.</p></section>\n",
+    };
+
     #[test]
     fn the_page_has_the_prose_experiment_capabilities_and_citation() {
-        let html = project().html(&[0x89, b'P', b'N', b'G']);
+        let html = project().html(Some(&[0x89, b'P', b'N', b'G']), PROSE);
+        let name = get(&project().model, "modelName").unwrap().to_owned();
+        let guid = get(&project().model, "guid").unwrap().to_owned();
         for needle in [
-            "<title>FibrePendulum: FMI 2.0 FMU (Model Exchange and Co-Simulation)</title>",
-            "two tension-only fibres",
-            "(eq. 1)",
-            "(eq. 2)",
-            "(eq. 4)",
-            "f_natural = sqrt(K/I_A)/2&#960;",
-            "F_pre_paper",
-            "<tr><th>stopTime</th><td>10 s</td></tr>",
-            "<tr><th>tolerance</th><td>1e-4</td></tr>",
-            "<tr><th>canHandleVariableCommunicationStepSize</th><td>true</td></tr>",
-            "<tr><th>canRunAsynchronuously</th><td>false</td></tr>",
-            "{f8a3c54a-88de-4b56-ae9e-8b60b30f5784}",
-            "Polach, Hajžman et al.",
-            "driven by fibres on its dynamic behaviour",
-            "src=\"data:image/png;base64,iVBORw==\"",
+            format!("<title>{name}: FMI 2.0 FMU (Model Exchange and Co-Simulation)</title>"),
+            "<section id=\"system\">\n<p>What it is.</p>\n</section>\n<section id=\"variables\">"
+                .into(),
+            "</section>\n<section id=\"citation\"><p>Cite it.</p></section>\n<footer>".into(),
+            "<tr><th>stopTime</th><td>10 s</td></tr>".into(),
+            "<tr><th>tolerance</th><td>1e-4</td></tr>".into(),
+            "<tr><th>canHandleVariableCommunicationStepSize</th><td>true</td></tr>".into(),
+            "<tr><th>canRunAsynchronuously</th><td>false</td></tr>".into(),
+            guid,
+            "src=\"data:image/png;base64,iVBORw==\"".into(),
         ] {
-            assert!(html.contains(needle), "missing {needle:?}");
+            assert!(html.contains(&needle), "missing {needle:?}");
         }
         assert!(!html.contains("<!--"), "the static files' notes stay out of the page");
     }
 
     #[test]
+    fn a_co_simulation_fmu_without_an_icon_says_so() {
+        let xml = r#"<fmiModelDescription fmiVersion="2.0" modelName="M" guid="{g}">
+            <CoSimulation modelIdentifier="M"/></fmiModelDescription>"#;
+        let html = Description::parse(xml).unwrap().html(None, PROSE);
+        assert!(html.contains("<title>M: FMI 2.0 FMU (Co-Simulation)</title>"));
+        assert!(!html.contains("<img"));
+    }
+
+    #[test]
     fn the_page_is_well_formed_and_self_contained() {
-        let html = project().html(&crate::icon::render(&project().geometry().unwrap()));
+        let html = project().html(Some(b"png"), PROSE);
         let mut reader = Reader::from_str(&html);
         let mut depth = 0i32;
         loop {
@@ -462,14 +462,6 @@ mod tests {
         for external in ["http:", "https:", "<link", "<script", "@import", "url("] {
             assert!(!html.contains(external), "external resource {external:?}");
         }
-    }
-
-    #[test]
-    fn reads_the_default_geometry() {
-        let geometry = project().geometry().unwrap();
-        assert_eq!(geometry, Geometry { a: 1.2, d: 0.75, l: 1.0, n_masses: 10 });
-        let xml = MODEL.replace(r#"start="0.75""#, r#"start="1.5""#);
-        assert!(Description::parse(&xml).unwrap().geometry().is_err(), "d > l");
     }
 
     #[test]

@@ -1,11 +1,11 @@
-//! The FMI 3.0 FMU of the pendulum, packaged beside the FMI 2.0 one from the same libraries
-//! (they export both the fmi2* and the fmi3* functions) with the FMI 3.0 model description
-//! the library's build script generated (`build/fmi3.rs`). The archive is written by the same
+//! The FMI 3.0 FMU of a model, packaged beside the FMI 2.0 one from the same libraries (they
+//! export both the fmi2* and the fmi3* functions) with the package's FMI 3.0 model description
+//! (assets.rs). The archive is written by the same
 //! code as the FMI 2.0 one ([`crate::package`], [`Standard::Fmi3`]: platform tuples as
 //! folders, the icon under `terminalsAndIcons/`).
 
 use crate::error::{Context, Error, Result};
-use crate::package::{self, Binary, Content, Standard};
+use crate::package::{self, Binary, Content, File, Standard};
 use quick_xml::events::Event;
 use quick_xml::Reader;
 use std::path::{Path, PathBuf};
@@ -68,14 +68,15 @@ pub fn path_beside(fmi2: &Path) -> PathBuf {
     fmi2.with_file_name(format!("{stem}-fmi3.fmu"))
 }
 
-/// Packages the FMI 3.0 FMU of `xml` with `binaries` (and the FMI 2.0 FMU's icon and
-/// documentation) at `out`; the model identifier must be the FMI 2.0 one (`expected`), the
+/// Packages the FMI 3.0 FMU of `xml` with `binaries` (and the FMI 2.0 FMU's icon,
+/// documentation and further files) at `out`; the model identifier must be the FMI 2.0 one (`expected`), the
 /// name of the libraries.
 pub fn write_fmu(
     out: &Path,
     xml: &str,
     expected: &str,
     extras: (Option<&[u8]>, Option<&[u8]>),
+    files: &[File],
     binaries: &[Binary],
 ) -> Result<Description> {
     let description = Description::parse(xml).context("the FMI 3.0 model description")?;
@@ -87,7 +88,7 @@ pub fn write_fmu(
         )));
     }
     let (icon, documentation) = extras;
-    let content = Content { model_description: xml.as_bytes(), icon, documentation };
+    let content = Content { model_description: xml.as_bytes(), icon, documentation, files };
     package::write_fmu(out, Standard::Fmi3, &content, expected, binaries)?;
     Ok(description)
 }
@@ -112,7 +113,7 @@ mod tests {
 
     #[test]
     fn the_fmi3_fmu_is_named_after_the_fmi2_one() {
-        let p = path_beside(Path::new("/t/fmu/FibrePendulum.fmu"));
-        assert_eq!(p, PathBuf::from("/t/fmu/FibrePendulum-fmi3.fmu"));
+        let p = path_beside(Path::new("/t/fmu/M.fmu"));
+        assert_eq!(p, PathBuf::from("/t/fmu/M-fmi3.fmu"));
     }
 }

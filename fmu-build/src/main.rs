@@ -1,28 +1,32 @@
-//! Builds the FibrePendulum library, packages it as an FMI 2.0 FMU for Model Exchange and
-//! Co-Simulation (with an icon and HTML documentation generated from the model description) and
-//! runs the packaged binary over the model's DefaultExperiment, as a master would. With
-//! `--controller` it packages the closed-loop example's PD controller (`examples/pd_controller`)
-//! instead. `--platforms` adds binaries for other platforms, cross-compiled (platform.rs).
+//! Builds a model package's library and packages it as an FMI 2.0 FMU for Model Exchange and
+//! Co-Simulation and, where the package describes one, as an FMI 3.0 FMU beside it, with the
+//! package's assets (model descriptions, icon, documentation prose: assets.rs), an HTML page
+//! generated from the model description, the licenses of everything in the binary and, from a
+//! run of the packaged binary over the DefaultExperiment as a master runs it, the FMU's
+//! reference result (fmi-ls-ref). `--platforms` adds binaries for other platforms,
+//! cross-compiled (platform.rs).
 
 // The host platform is x86_64 Linux (platform.rs), and the logger relies on the x86_64 SysV
 // calling convention (see runner.rs).
 #[cfg(not(all(target_os = "linux", target_arch = "x86_64")))]
 compile_error!("fmu-build runs on x86_64 Linux only (it cross-compiles the other platforms)");
 
+mod assets;
 mod cargo_build;
 mod documentation;
 mod error;
 mod fmi2;
 mod fmi3;
-mod icon;
+mod licenses;
+mod metadata;
 mod model;
 mod package;
 mod platform;
-mod png;
+mod reference;
 mod runner;
 
-use cargo_build::Binary;
 use error::{Context, Error, Result};
+use metadata::Selection;
 use model::ModelDescription;
 use package::Standard;
 use platform::Platform;
@@ -31,44 +35,50 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 const USAGE: &str = "\
-Usage: cargo run --release -p fmu-build -- [--out PATH] [--n-masses N] [--no-run] [--controller]
+Usage: cargo run --release -p fmu-build -- [--package NAME | --manifest-path PATH | --ALIAS]
+                                           [--out PATH] [--n-masses N] [--no-run]
                                            [--platforms LIST]
 
-Builds the fibre-pendulum library in release mode, packages it with the modelDescription.xml its
-build script generated (from modelDescription/modelDescription.xml), the icon model.png and
-documentation/index.html (both generated from that model description) as an FMI 2.0 FMU for Model
-Exchange and Co-Simulation, and beside it <name>-fmi3.fmu, the FMI 3.0 FMU of the same libraries
-with the FMI 3.0 description the build script derived (not for --n-masses variants: its n_masses
-is set in Configuration Mode), then loads the packaged FMI 2.0 binary and simulates the
-DefaultExperiment.
+Builds the library of a model package of this workspace in release mode and packages it as an
+FMI 2.0 FMU for Model Exchange and Co-Simulation with its modelDescription.xml, and beside it
+<name>-fmi3.fmu, the FMI 3.0 FMU of the same libraries, where the package has an FMI 3.0
+description (not for --n-masses variants: its n_masses is set in Configuration Mode). Each FMU
+carries the package's icon and documentation/index.html (generated from the model description
+and the package's prose), documentation/licenses/ (every crate linked into the binary and Rust's
+std, from `cargo metadata`) and extra/org.fmi-standard.fmi-ls-ref/ (the manifest and
+<modelIdentifier>_out.csv, the DefaultExperiment's result of the packaged FMI 2.0 binary, run
+through its C API as a master runs it). fmu-build/README.md says where a package keeps its files.
 
 Options:
-  --out PATH    where to write the FMU (default: <target dir>/fmu/<modelIdentifier>.fmu; the
-                FMI 3.0 one goes beside it as <stem>-fmi3.fmu)
-  --n-masses N  a variant with N point masses per fibre by default (0: massless fibres): its own
-                GUID, 8 N + 2 continuous states and 2 N + 2 event indicators; built in
-                <target dir>/variants/n_masses-N (default: the source's n_masses)
-  --no-run      package only; do not load and simulate the FMU
-  --controller  package the closed-loop example's PD controller (the package pd-controller in
-                examples/pd_controller, with its modelDescription.xml) as PdController.fmu
-                instead; packages only
+  --package NAME  the workspace member to package (default: the root package)
+  --manifest-path PATH
+                  the package of that Cargo.toml
+  --ALIAS         an alias of [workspace.metadata.fmu-build.aliases] in the workspace's
+                  Cargo.toml (this workspace: --controller for the closed-loop example)
+  --out PATH      where to write the FMU (default: <target dir>/fmu/<modelIdentifier>.fmu; the
+                  FMI 3.0 one goes beside it as <stem>-fmi3.fmu)
+  --n-masses N    a variant whose build script reads N from the variable that the package
+                  names as variant-env in [package.metadata.fmu-build] (this workspace's root
+                  package: N point masses per fibre; its own GUID, 8 N + 2 continuous states and
+                  2 N + 2 event indicators), built in <target dir>/variants/n_masses-N
+  --no-run        package only: no run, hence no reference result (extra/) in the FMUs
   --platforms LIST
-                the binaries to pack: `host` (default: x86_64 Linux, built with this cargo),
-                `all` (x86_64-linux, x86_64-windows, aarch64-linux) or platform names separated
-                by commas. The foreign ones are cross-compiled with Debian's Rust and linkers,
-                which .ci/cross-toolchains.sh installs (apt). The FMI 3.0 FMU carries every one;
-                aarch64-linux shares FMI 2.0's binaries/linux64 with x86_64-linux, so the FMI 2.0
-                FMU carries the first of the two (x86_64-linux if chosen), and
-                `--platforms aarch64-linux --out PATH` builds the aarch64 FMI 2.0 FMU. The FMU is
-                run only if it has the host's binary.
-  --help        print this help";
+                  the binaries to pack: `host` (default: x86_64 Linux, built with this cargo),
+                  `all` (x86_64-linux, x86_64-windows, aarch64-linux) or platform names separated
+                  by commas. The foreign ones are cross-compiled with Debian's Rust and linkers,
+                  which .ci/cross-toolchains.sh installs (apt). The FMI 3.0 FMU carries every
+                  one; aarch64-linux shares FMI 2.0's binaries/linux64 with x86_64-linux, so the
+                  FMI 2.0 FMU carries the first of the two (x86_64-linux if chosen), and
+                  `--platforms aarch64-linux --out PATH` builds the aarch64 FMI 2.0 FMU. The FMU
+                  is run (and gets its reference result) only if it has the host's binary.
+  --help          print this help";
 
 #[derive(Debug, PartialEq)]
 struct Options {
     out: Option<PathBuf>,
     n_masses: Option<usize>,
     no_run: bool,
-    controller: bool,
+    package: Selection,
     /// The platforms to build, the host's (if chosen) first.
     platforms: Vec<&'static Platform>,
 }
@@ -76,7 +86,7 @@ struct Options {
 impl Default for Options {
     fn default() -> Self {
         let platforms = vec![platform::host()];
-        Self { out: None, n_masses: None, no_run: false, controller: false, platforms }
+        Self { out: None, n_masses: None, no_run: false, package: Selection::Root, platforms }
     }
 }
 
@@ -88,7 +98,15 @@ fn parse_args(args: impl IntoIterator<Item = OsString>) -> Result<Option<Options
         match arg.to_str() {
             Some("--help" | "-h") => return Ok(None),
             Some("--no-run") => options.no_run = true,
-            Some("--controller") => options.controller = true,
+            Some("--package") => {
+                let name = args.next().ok_or_else(|| Error::new("--package needs a name"))?;
+                let name = name.into_string().map_err(|_| Error::new("--package: not UTF-8"))?;
+                options.package = Selection::Name(name);
+            }
+            Some("--manifest-path") => {
+                let path = args.next().ok_or_else(|| Error::new("--manifest-path needs a path"))?;
+                options.package = Selection::Manifest(path.into());
+            }
             Some("--out") => {
                 let path = args.next().ok_or_else(|| Error::new("--out needs a path"))?;
                 options.out = Some(path.into());
@@ -106,6 +124,10 @@ fn parse_args(args: impl IntoIterator<Item = OsString>) -> Result<Option<Options
                 let n = n.to_str().and_then(|n| n.parse().ok()).filter(|n| *n <= 50);
                 let n = n.ok_or_else(|| Error::new("--n-masses needs an integer in 0..=50"))?;
                 options.n_masses = Some(n);
+            }
+            // An alias, checked against the workspace's when the package is chosen.
+            Some(alias) if alias.len() > 2 && alias.starts_with("--") && !alias.contains('=') => {
+                options.package = Selection::Alias(alias[2..].to_owned());
             }
             _ => return Err(Error::new(format!("unknown argument {arg:?}"))),
         }
@@ -144,62 +166,62 @@ fn main() -> ExitCode {
 fn run(options: &Options) -> Result<()> {
     let root = cargo_build::workspace_root();
     let target_dir = cargo_build::target_dir(&root)?;
-    let binary = match (options.controller, options.n_masses) {
-        (true, Some(_)) => {
-            return Err(Error::new("--n-masses is for the pendulum, not --controller"))
-        }
-        (true, None) => Binary::Controller,
-        (false, n_masses) => Binary::Pendulum { n_masses },
-    };
-    let mut xml_path = PathBuf::new();
-    let mut xml = String::new();
-    let mut fmi3_xml: Option<String> = None;
+    let package = metadata::select(&metadata::workspace(&root)?, &options.package)?;
+    if options.n_masses.is_some() && package.variant_env.is_none() {
+        return Err(Error::new(format!(
+            "--n-masses: the package {} has no variants (no variant-env in its \
+             [package.metadata.fmu-build])",
+            package.name
+        )));
+    }
+    let mut first: Option<(assets::Assets, String, Option<String>)> = None;
     let mut libraries = Vec::new();
     for platform in &options.platforms {
-        let built = cargo_build::build_library(&root, &target_dir, binary, platform)?;
-        let path = built.model_description;
-        let text = std::fs::read_to_string(&path).context(format!("reading {}", path.display()))?;
-        let text3 = match &built.fmi3_model_description {
-            Some(p) => {
-                Some(std::fs::read_to_string(p).context(format!("reading {}", p.display()))?)
+        let built =
+            cargo_build::build_library(&root, &target_dir, &package, options.n_masses, platform)?;
+        let found = assets::find(&package.dir, built.out_dir.as_deref())?;
+        let read =
+            |p: &PathBuf| std::fs::read_to_string(p).context(format!("reading {}", p.display()));
+        let text = read(&found.model_description)?;
+        let text3 = found.fmi3_model_description.as_ref().map(read).transpose()?;
+        match &first {
+            None => first = Some((found, text, text3)),
+            Some((assets, xml, xml3)) if text != *xml || text3 != *xml3 => {
+                return Err(Error::new(format!(
+                    "{} differs from {}: the {} build generated another model description (FMI \
+                     2.0 or 3.0) than the {} build from the same sources",
+                    found.model_description.display(),
+                    assets.model_description.display(),
+                    platform.name,
+                    options.platforms[0].name
+                )));
             }
-            None => None,
-        };
-        if xml_path.as_os_str().is_empty() {
-            (xml_path, xml, fmi3_xml) = (path, text, text3);
-        } else if text != xml || text3 != fmi3_xml {
-            return Err(Error::new(format!(
-                "{} differs from {}: the {} build generated another model description (FMI 2.0 \
-                 or 3.0) than the {} build from the same sources",
-                path.display(),
-                xml_path.display(),
-                platform.name,
-                options.platforms[0].name
-            )));
+            Some(_) => {}
         }
         let bytes = std::fs::read(&built.library)
             .context(format!("reading {}", built.library.display()))?;
         libraries.push((*platform, bytes));
     }
+    let (found, xml, fmi3_xml) = first.ok_or_else(|| Error::new("no platform to build"))?;
+    let xml_path = &found.model_description;
     let model = ModelDescription::parse(&xml).context(xml_path.display())?;
-    // The pendulum's icon and documentation are drawn from its geometry and equations; the
-    // controller's model description says all there is to say about it.
-    let extras = match binary {
-        Binary::Pendulum { .. } => {
+    let icon = assets::read(found.icon.as_ref())?;
+    let documentation = match &found.prose {
+        Some((model_html, citation_html)) => {
             let description =
                 documentation::Description::parse(&xml).context(xml_path.display())?;
-            let geometry = description.geometry().context(format!("drawing {}", package::ICON))?;
-            let icon = icon::render(&geometry);
-            let html = description.html(&icon);
-            Some((icon, html))
+            let model_html = assets::read(Some(model_html))?.unwrap_or_default();
+            let citation_html = assets::read(citation_html.as_ref())?.unwrap_or_default();
+            let prose = documentation::Prose {
+                model: &String::from_utf8_lossy(&model_html),
+                citation: &String::from_utf8_lossy(&citation_html),
+            };
+            Some(description.html(icon.as_deref(), prose))
         }
-        Binary::Controller => None,
+        None => None,
     };
-    let content = package::Content {
-        model_description: xml.as_bytes(),
-        icon: extras.as_ref().map(|(icon, _)| icon.as_slice()),
-        documentation: extras.as_ref().map(|(_, html)| html.as_bytes()),
-    };
+    let platforms: Vec<&Platform> = options.platforms.to_vec();
+    let mut files = licenses::files(&root, &package, &platforms)?;
     let fmu = match &options.out {
         Some(out) => out.clone(),
         None => target_dir.join("fmu").join(format!("{}.fmu", model.model_identifier)),
@@ -210,7 +232,29 @@ fn run(options: &Options) -> Result<()> {
     let fmi2 = platform::fmi2_platforms(&options.platforms);
     let fmi2_binaries: Vec<package::Binary> =
         binaries.iter().filter(|b| fmi2.contains(&b.platform)).copied().collect();
-    package::write_fmu(&fmu, Standard::Fmi2, &content, &model.model_identifier, &fmi2_binaries)?;
+    let write_fmi2 = |files: &[(String, Vec<u8>)]| {
+        let files: Vec<package::File> =
+            files.iter().map(|(path, bytes)| package::File { path, bytes }).collect();
+        let content = package::Content {
+            model_description: xml.as_bytes(),
+            icon: icon.as_deref(),
+            documentation: documentation.as_ref().map(String::as_bytes),
+            files: &files,
+        };
+        package::write_fmu(&fmu, Standard::Fmi2, &content, &model.model_identifier, &fmi2_binaries)
+    };
+    write_fmi2(&files)?;
+    // The reference result is the packaged FMU's own run: packaged first, run, packaged again
+    // with the result (the same bytes otherwise).
+    let host = options.platforms.contains(&platform::host());
+    let report = if options.no_run || !host {
+        None
+    } else {
+        let report = runner::run(&fmu).context(format!("running {}", fmu.display()))?;
+        files.extend(reference::files(&model.model_identifier, &report));
+        write_fmi2(&files)?;
+        Some(report)
+    };
     let size = std::fs::metadata(&fmu).context(fmu.display())?.len();
     println!("FMU:              {} ({size} bytes)", fmu.display());
     let folders: Vec<String> =
@@ -228,8 +272,10 @@ fn run(options: &Options) -> Result<()> {
     match (&fmi3_xml, options.n_masses) {
         (Some(xml3), None) => {
             let fmu3 = fmi3::path_beside(&fmu);
-            let extras = (content.icon, content.documentation);
-            fmi3::write_fmu(&fmu3, xml3, &model.model_identifier, extras, &binaries)?;
+            let files: Vec<package::File> =
+                files.iter().map(|(path, bytes)| package::File { path, bytes }).collect();
+            let extras = (icon.as_deref(), documentation.as_ref().map(String::as_bytes));
+            fmi3::write_fmu(&fmu3, xml3, &model.model_identifier, extras, &files, &binaries)?;
             let size = std::fs::metadata(&fmu3).context(fmu3.display())?.len();
             println!("FMI 3.0 FMU:      {} ({size} bytes)", fmu3.display());
         }
@@ -238,19 +284,19 @@ fn run(options: &Options) -> Result<()> {
         ),
         (None, _) => {}
     }
-    if options.no_run || binary == Binary::Controller {
-        return Ok(());
+    println!("licenses:         {}/license.spdx, license.txt", licenses::FOLDER);
+    match report {
+        Some(report) => print_summary(&report),
+        None if options.no_run => {
+            println!("not run:          --no-run (so no reference result in {})", reference::FOLDER)
+        }
+        None => println!(
+            "not run:          the FMU has no binary for this machine ({}), so no reference \
+             result in {}",
+            platform::host().name,
+            reference::FOLDER
+        ),
     }
-    if !options.platforms.contains(&platform::host()) {
-        println!(
-            "not run:          the FMU has no binary for this machine ({})",
-            platform::host().name
-        );
-        return Ok(());
-    }
-
-    let report = runner::run(&fmu).context(format!("running {}", fmu.display()))?;
-    print_summary(&report);
     Ok(())
 }
 
@@ -261,18 +307,24 @@ fn print_summary(report: &runner::Report) {
         e.start, e.stop, e.tolerance, e.step
     );
     println!("steps:            {}", report.steps);
-    let [phi, f_v1, f_v2] = report.ranges;
-    println!(
-        "phi:              min {:.4} deg (t = {:.3} s), max {:.4} deg (t = {:.3} s)",
-        phi.min.value.to_degrees(),
-        phi.min.time,
-        phi.max.value.to_degrees(),
-        phi.max.time
-    );
-    for (name, force) in [("F_v1", f_v1), ("F_v2", f_v2)] {
-        let peak = force.max;
-        println!("peak {name}:        {:.3} N (t = {:.3} s)", peak.value, peak.time);
+    // The first outputs of the model description, as a glance at the run.
+    for (output, range) in report.outputs.iter().zip(&report.ranges).take(4) {
+        println!(
+            "{:<17} min {:.6e} (t = {:.3} s), max {:.6e} (t = {:.3} s)",
+            format!("{}:", output.name),
+            range.min.value,
+            range.min.time,
+            range.max.value,
+            range.max.time
+        );
     }
+    println!(
+        "reference:        {} rows of time and {} outputs, every {} steps ({})",
+        report.rows.len(),
+        report.outputs.len(),
+        report.every,
+        reference::FOLDER
+    );
     let wall = report.wall_time.as_secs_f64();
     println!("wall time:        {wall:.3} s (simulation loop)");
     println!("real-time factor: {:.1} (simulated time / wall time)", (e.stop - e.start) / wall);
@@ -292,8 +344,15 @@ mod tests {
         let options = parse(&["--no-run", "--out", "x/y.fmu", "--n-masses", "0"]).unwrap().unwrap();
         assert_eq!(options.out, Some(PathBuf::from("x/y.fmu")));
         assert_eq!(options.n_masses, Some(0));
-        assert!(options.no_run && !options.controller);
-        assert!(parse(&["--controller"]).unwrap().unwrap().controller);
+        assert!(options.no_run);
+        assert_eq!(options.package, Selection::Root);
+        let package = |args: &[&str]| parse(args).unwrap().unwrap().package;
+        assert_eq!(package(&["--package", "m"]), Selection::Name("m".into()));
+        assert_eq!(
+            package(&["--manifest-path", "a/Cargo.toml"]),
+            Selection::Manifest("a/Cargo.toml".into())
+        );
+        assert_eq!(package(&["--x"]), Selection::Alias("x".into()));
         let names = |args: &[&str]| -> Vec<&str> {
             parse(args).unwrap().unwrap().platforms.iter().map(|p| p.name).collect()
         };
@@ -309,7 +368,9 @@ mod tests {
     #[test]
     fn rejects_bad_arguments() {
         assert!(parse(&["--out"]).is_err());
-        assert!(parse(&["--frobnicate"]).is_err());
+        assert!(parse(&["--package"]).is_err());
+        assert!(parse(&["frobnicate"]).is_err());
+        assert!(parse(&["--a=b"]).is_err());
         assert!(parse(&["--n-masses", "51"]).is_err());
         assert!(parse(&["--n-masses", "-1"]).is_err());
         assert!(parse(&["--platforms"]).is_err());

@@ -16,6 +16,13 @@ pub struct ModelDescription {
     variables: Vec<Variable>,
 }
 
+/// An output of type Real: what a run records.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Output {
+    pub name: String,
+    pub value_reference: u32,
+}
+
 /// The DefaultExperiment, with startTime defaulting to 0 and the others required.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Experiment {
@@ -30,6 +37,7 @@ struct Variable {
     name: String,
     value_reference: u32,
     is_real: bool,
+    is_output: bool,
 }
 
 impl ModelDescription {
@@ -73,7 +81,8 @@ impl ModelDescription {
                     let value_reference = vr.parse().map_err(|_| {
                         Error::new(format!("variable {name}: bad valueReference {vr:?}"))
                     })?;
-                    let variable = Variable { name, value_reference, is_real: false };
+                    let is_output = optional(element, "causality")?.as_deref() == Some("output");
+                    let variable = Variable { name, value_reference, is_real: false, is_output };
                     if is_empty {
                         variables.push(variable);
                     } else {
@@ -97,17 +106,12 @@ impl ModelDescription {
         })
     }
 
-    /// The value reference of the Real variable called `name`.
-    pub fn real_value_reference(&self, name: &str) -> Result<u32> {
-        let variable = self
-            .variables
-            .iter()
-            .find(|v| v.name == name)
-            .ok_or_else(|| Error::new(format!("no ScalarVariable named {name:?}")))?;
-        if !variable.is_real {
-            return Err(Error::new(format!("variable {name:?} is not a Real")));
-        }
-        Ok(variable.value_reference)
+    /// The Real outputs, in the order of the model description.
+    pub fn outputs(&self) -> Vec<Output> {
+        let outputs = self.variables.iter().filter(|v| v.is_real && v.is_output);
+        outputs
+            .map(|v| Output { name: v.name.clone(), value_reference: v.value_reference })
+            .collect()
     }
 }
 
@@ -174,15 +178,18 @@ mod tests {
     #[test]
     fn reads_the_project_model_description() {
         let md = ModelDescription::parse(MODEL).unwrap();
-        assert_eq!(md.guid, "{f8a3c54a-88de-4b56-ae9e-8b60b30f5784}");
-        assert_eq!(md.model_identifier, "FibrePendulum");
+        let attribute = |key: &str| {
+            let at = MODEL.find(&format!(" {key}=\"")).unwrap() + key.len() + 3;
+            MODEL[at..at + MODEL[at..].find('"').unwrap()].to_owned()
+        };
+        assert_eq!(md.guid, attribute("guid"));
+        assert_eq!(md.model_identifier, attribute("modelIdentifier"));
         let expected = Experiment { start: 0.0, stop: 10.0, tolerance: 1e-4, step: 1e-3 };
         assert_eq!(md.experiment, expected);
-        let vr = |name| md.real_value_reference(name).unwrap();
-        assert_eq!([vr("phi"), vr("F_v1"), vr("F_v2")], [10, 12, 13]);
-        assert_eq!(vr("f_natural"), 202);
-        assert_eq!(md.log_categories.len(), 5);
+        assert_eq!(md.log_categories.len(), MODEL.matches("<Category ").count());
         assert!(md.log_categories.iter().any(|c| c == "logCalls"));
+        // Every output of the source is Real: one Output per causality="output".
+        assert_eq!(md.outputs().len(), MODEL.matches(r#"causality="output""#).count());
     }
 
     #[test]
@@ -211,15 +218,16 @@ mod tests {
     }
 
     #[test]
-    fn finds_only_real_variables_by_exact_name() {
+    fn the_outputs_are_the_real_outputs_in_order() {
         let variables = r#"
-            <ScalarVariable name="a&amp;b" valueReference="7"><Real/></ScalarVariable>
-            <ScalarVariable name="n" valueReference="8"><Integer/></ScalarVariable>"#;
+            <ScalarVariable name="a&amp;b" valueReference="7" causality="output"><Real/></ScalarVariable>
+            <ScalarVariable name="n" valueReference="8" causality="output"><Integer/></ScalarVariable>
+            <ScalarVariable name="p" valueReference="9" causality="parameter"><Real/></ScalarVariable>
+            <ScalarVariable name="y" valueReference="3" causality="output"><Real/></ScalarVariable>"#;
         let experiment = r#"<DefaultExperiment stopTime="1" tolerance="1" stepSize="1"/>"#;
         let md = ModelDescription::parse(&minimal(experiment, variables)).unwrap();
-        assert_eq!(md.real_value_reference("a&b").unwrap(), 7);
-        assert!(md.real_value_reference("n").unwrap_err().to_string().contains("not a Real"));
-        assert!(md.real_value_reference("a").is_err());
+        let output = |name: &str, value_reference| Output { name: name.into(), value_reference };
+        assert_eq!(md.outputs(), [output("a&b", 7), output("y", 3)]);
     }
 
     #[test]

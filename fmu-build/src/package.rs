@@ -2,7 +2,7 @@
 
 use crate::error::{Context, Result};
 use crate::platform::Platform;
-use std::fs::{self, File};
+use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use zip::write::SimpleFileOptions;
@@ -48,6 +48,16 @@ pub struct Content<'a> {
     pub model_description: &'a [u8],
     pub icon: Option<&'a [u8]>,
     pub documentation: Option<&'a [u8]>,
+    /// More files by archive path, written after the documentation (`documentation/...`) or
+    /// after the binaries (anything else, e.g. `extra/...`), their folders with them.
+    pub files: &'a [File<'a>],
+}
+
+/// One more file of the archive.
+#[derive(Debug, Clone, Copy)]
+pub struct File<'a> {
+    pub path: &'a str,
+    pub bytes: &'a [u8],
 }
 
 /// One platform's shared library.
@@ -79,7 +89,7 @@ pub fn write_fmu(
     };
     fs::create_dir_all(dir).context(format!("creating {}", dir.display()))?;
     let temp = temp_path(out);
-    let written = File::create(&temp)
+    let written = fs::File::create(&temp)
         .context(format!("creating {}", temp.display()))
         .and_then(|file| {
             let file = write_archive(file, standard, content, model_identifier, binaries)
@@ -95,7 +105,7 @@ pub fn write_fmu(
 
 /// Extracts every entry of the FMU at `fmu` into `dir` (entry paths are sanitised by `zip`).
 pub fn extract(fmu: &Path, dir: &Path) -> Result<()> {
-    let file = File::open(fmu).context(format!("opening {}", fmu.display()))?;
+    let file = fs::File::open(fmu).context(format!("opening {}", fmu.display()))?;
     let mut archive = ZipArchive::new(file).context(format!("reading {}", fmu.display()))?;
     archive.extract(dir).context(format!("extracting {} into {}", fmu.display(), dir.display()))
 }
@@ -106,12 +116,12 @@ fn temp_path(out: &Path) -> PathBuf {
 }
 
 fn write_archive(
-    file: File,
+    file: fs::File,
     standard: Standard,
     content: &Content,
     model_identifier: &str,
     binaries: &[Binary],
-) -> zip::result::ZipResult<File> {
+) -> zip::result::ZipResult<fs::File> {
     let options = SimpleFileOptions::default().compression_method(CompressionMethod::Deflated);
     let executable = options.unix_permissions(0o755);
     let readable = options.unix_permissions(0o644);
@@ -125,16 +135,36 @@ fn write_archive(
         zip.start_file(standard.icon(), readable)?;
         zip.write_all(icon)?;
     }
+    let mut folders: Vec<String> = Vec::new();
+    let mut add_file =
+        |zip: &mut ZipWriter<fs::File>, path: &str, bytes: &[u8]| -> zip::result::ZipResult<()> {
+            // Each folder of the path once, before its first file.
+            for (at, _) in path.match_indices('/') {
+                let folder = &path[..=at];
+                if !folders.iter().any(|f| f == folder) {
+                    zip.add_directory(folder, executable)?;
+                    folders.push(folder.to_owned());
+                }
+            }
+            zip.start_file(path, readable)?;
+            Ok(zip.write_all(bytes)?)
+        };
     if let Some(documentation) = content.documentation {
-        zip.add_directory("documentation/", executable)?;
-        zip.start_file(DOCUMENTATION, readable)?;
-        zip.write_all(documentation)?;
+        add_file(&mut zip, DOCUMENTATION, documentation)?;
+    }
+    let (documents, others): (Vec<&File>, Vec<&File>) =
+        content.files.iter().partition(|f| f.path.starts_with("documentation/"));
+    for file in documents {
+        add_file(&mut zip, file.path, file.bytes)?;
     }
     zip.add_directory("binaries/", executable)?;
     for binary in binaries {
         zip.add_directory(format!("binaries/{}/", standard.folder(binary.platform)), executable)?;
         zip.start_file(binary_entry(standard, binary.platform, model_identifier), executable)?;
         zip.write_all(binary.bytes)?;
+    }
+    for file in others {
+        add_file(&mut zip, file.path, file.bytes)?;
     }
     zip.finish()
 }
@@ -151,7 +181,7 @@ mod tests {
     const PNG: &[u8] = b"\x89PNG not really an image";
     const HTML: &[u8] = b"<!DOCTYPE html><title>M</title>";
     const CONTENT: Content =
-        Content { model_description: XML, icon: Some(PNG), documentation: Some(HTML) };
+        Content { model_description: XML, icon: Some(PNG), documentation: Some(HTML), files: &[] };
 
     fn package(dir: &TempDir) -> PathBuf {
         let out = dir.path().join("sub/dir/M.fmu");
@@ -167,7 +197,7 @@ mod tests {
     fn archive_has_the_fmi_layout_deflated() {
         let dir = tempfile::tempdir().unwrap();
         let out = package(&dir);
-        let mut archive = ZipArchive::new(File::open(&out).unwrap()).unwrap();
+        let mut archive = ZipArchive::new(fs::File::open(&out).unwrap()).unwrap();
         let names: Vec<_> = archive.file_names().collect();
         assert_eq!(
             names,
@@ -218,14 +248,50 @@ mod tests {
     fn icon_and_documentation_are_optional() {
         let dir = tempfile::tempdir().unwrap();
         let out = dir.path().join("M.fmu");
-        let bare = Content { model_description: XML, icon: None, documentation: None };
+        let bare = Content { model_description: XML, icon: None, documentation: None, files: &[] };
         write_fmu(&out, Standard::Fmi2, &bare, "M", &linux64()).unwrap();
-        let archive = ZipArchive::new(File::open(&out).unwrap()).unwrap();
+        let archive = ZipArchive::new(fs::File::open(&out).unwrap()).unwrap();
         let names: Vec<_> = archive.file_names().collect();
         assert_eq!(
             names,
             ["modelDescription.xml", "binaries/", "binaries/linux64/", "binaries/linux64/M.so"]
         );
+    }
+
+    #[test]
+    fn more_files_go_with_their_folders_after_the_documentation_or_the_binaries() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("M.fmu");
+        let files = [
+            File { path: "extra/org.x/m.csv", bytes: b"1" },
+            File { path: "documentation/licenses/license.txt", bytes: b"2" },
+            File { path: "documentation/licenses/a-1/LICENSE", bytes: b"3" },
+        ];
+        let bare =
+            Content { model_description: XML, icon: None, documentation: None, files: &files };
+        write_fmu(&out, Standard::Fmi2, &bare, "M", &linux64()).unwrap();
+        let mut archive = ZipArchive::new(fs::File::open(&out).unwrap()).unwrap();
+        let names: Vec<_> = archive.file_names().collect();
+        assert_eq!(
+            names,
+            [
+                "modelDescription.xml",
+                "documentation/",
+                "documentation/licenses/",
+                "documentation/licenses/license.txt",
+                "documentation/licenses/a-1/",
+                "documentation/licenses/a-1/LICENSE",
+                "binaries/",
+                "binaries/linux64/",
+                "binaries/linux64/M.so",
+                "extra/",
+                "extra/org.x/",
+                "extra/org.x/m.csv"
+            ]
+        );
+        let mut bytes = Vec::new();
+        archive.by_name("extra/org.x/m.csv").unwrap().read_to_end(&mut bytes).unwrap();
+        assert_eq!(bytes, b"1");
     }
 
     #[test]
@@ -236,7 +302,7 @@ mod tests {
         let binaries =
             [Binary { platform: linux, bytes: BINARY }, Binary { platform: windows, bytes: DLL }];
         write_fmu(&out, Standard::Fmi2, &CONTENT, "M", &binaries).unwrap();
-        let mut archive = ZipArchive::new(File::open(&out).unwrap()).unwrap();
+        let mut archive = ZipArchive::new(fs::File::open(&out).unwrap()).unwrap();
         let names: Vec<_> = archive.file_names().filter(|n| n.starts_with("binaries/")).collect();
         assert_eq!(
             names,
@@ -263,7 +329,7 @@ mod tests {
             .map(|platform| Binary { platform, bytes: BINARY })
             .collect();
         write_fmu(&out, Standard::Fmi3, &CONTENT, "M", &binaries).unwrap();
-        let archive = ZipArchive::new(File::open(&out).unwrap()).unwrap();
+        let archive = ZipArchive::new(fs::File::open(&out).unwrap()).unwrap();
         let names: Vec<_> = archive.file_names().collect();
         assert_eq!(
             names,

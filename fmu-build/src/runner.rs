@@ -2,7 +2,7 @@
 
 use crate::error::{Context, Error, Result};
 use crate::fmi2::{self, Api, CallbackFunctions, CallbackLogger, Component, Status};
-use crate::model::{Experiment, ModelDescription};
+use crate::model::{Experiment, ModelDescription, Output};
 use crate::package;
 use std::borrow::Cow;
 use std::ffi::{c_char, CStr, CString};
@@ -12,8 +12,10 @@ use std::os::unix::ffi::OsStrExt;
 use std::path::Path;
 use std::time::{Duration, Instant};
 
-/// The outputs read after every step, in this order.
-pub const OUTPUTS: [&str; 3] = ["phi", "F_v1", "F_v2"];
+/// The most intervals between the rows of the recorded result ([`Report::rows`]): every k-th
+/// communication point is kept, the smallest k that stays within it (a 10 s experiment of 1 ms
+/// steps: every 10th, 1,001 rows).
+pub const MAX_INTERVALS: usize = 1000;
 
 /// Log categories switched off after instantiating with logging on, where declared: they log
 /// every call, which would flood stderr and slow the loop down.
@@ -25,8 +27,14 @@ pub struct Report {
     pub steps: usize,
     /// Time spent in the fmi2DoStep/fmi2GetReal loop.
     pub wall_time: Duration,
-    /// Per output (see [`OUTPUTS`]), initial values included.
-    pub ranges: [Range; OUTPUTS.len()],
+    /// The Real outputs, in the order of the model description.
+    pub outputs: Vec<Output>,
+    /// Per output, initial values included, over every communication point.
+    pub ranges: Vec<Range>,
+    /// Rows are kept at every `every`-th communication point and at the stop time.
+    pub every: usize,
+    /// The time and the outputs at the start and every `every`-th communication point.
+    pub rows: Vec<(f64, Vec<f64>)>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -69,10 +77,6 @@ pub fn run(fmu: &Path) -> Result<Report> {
     let xml =
         std::fs::read_to_string(&xml_path).context(format!("reading {}", xml_path.display()))?;
     let model = ModelDescription::parse(&xml).context("the FMU's modelDescription.xml")?;
-    let mut value_references = [0; OUTPUTS.len()];
-    for (vr, name) in value_references.iter_mut().zip(OUTPUTS) {
-        *vr = model.real_value_reference(name)?;
-    }
     let binary = dir.path().join(package::binary_entry(
         package::Standard::Fmi2,
         crate::platform::host(),
@@ -84,15 +88,13 @@ pub fn run(fmu: &Path) -> Result<Report> {
     let api = unsafe { Api::load(&library)? };
     check_platform(&api)?;
     let resources = file_uri(&dir.path().join("resources"));
-    simulate(&api, &model, &resources, &value_references)
+    simulate(&api, &model, &resources)
 }
 
-fn simulate(
-    api: &Api,
-    model: &ModelDescription,
-    resource_uri: &str,
-    value_references: &[fmi2::ValueReference; OUTPUTS.len()],
-) -> Result<Report> {
+fn simulate(api: &Api, model: &ModelDescription, resource_uri: &str) -> Result<Report> {
+    let outputs = model.outputs();
+    let value_references: Vec<_> = outputs.iter().map(|o| o.value_reference).collect();
+    let names: Vec<&str> = outputs.iter().map(|o| o.name.as_str()).collect();
     let experiment = model.experiment;
     let mut instance = Instance::new(api, &model.model_identifier, &model.guid, resource_uri)?;
     let verbose: Vec<&str> = model
@@ -108,11 +110,14 @@ fn simulate(
     instance.call("fmi2EnterInitializationMode", api.enter_initialization_mode)?;
     instance.call("fmi2ExitInitializationMode", api.exit_initialization_mode)?;
 
-    let mut ranges = [Range::EMPTY; OUTPUTS.len()];
-    let mut outputs = [0.0; OUTPUTS.len()];
-    instance.get_real(value_references, &mut outputs)?;
-    record(&mut ranges, experiment.start, outputs)?;
+    let mut ranges = vec![Range::EMPTY; outputs.len()];
+    let mut values = vec![0.0; outputs.len()];
+    instance.get_real(&value_references, &mut values)?;
+    record(&mut ranges, &names, experiment.start, &values)?;
     let steps = step_count(&experiment);
+    let every = steps.div_ceil(MAX_INTERVALS).max(1);
+    let mut rows = Vec::with_capacity(steps / every + 2);
+    rows.push((experiment.start, values.clone()));
     let began = Instant::now();
     for i in 0..steps {
         let (time, next) = (
@@ -120,18 +125,21 @@ fn simulate(
             communication_point(&experiment, steps, i + 1),
         );
         instance.do_step(time, next - time)?;
-        instance.get_real(value_references, &mut outputs)?;
-        record(&mut ranges, next, outputs)?;
+        instance.get_real(&value_references, &mut values)?;
+        record(&mut ranges, &names, next, &values)?;
+        if (i + 1) % every == 0 || i + 1 == steps {
+            rows.push((next, values.clone()));
+        }
     }
     let wall_time = began.elapsed();
     instance.call("fmi2Terminate", api.terminate)?;
     drop(instance); // fmi2FreeInstance
-    Ok(Report { experiment, steps, wall_time, ranges })
+    Ok(Report { experiment, steps, wall_time, outputs, ranges, every, rows })
 }
 
 /// Adds the outputs at `time` to their ranges; a non-finite output is an error.
-fn record(ranges: &mut [Range], time: f64, outputs: [f64; OUTPUTS.len()]) -> Result<()> {
-    for ((range, name), value) in ranges.iter_mut().zip(OUTPUTS).zip(outputs) {
+fn record(ranges: &mut [Range], names: &[&str], time: f64, outputs: &[f64]) -> Result<()> {
+    for ((range, name), &value) in ranges.iter_mut().zip(names).zip(outputs) {
         if !value.is_finite() {
             return Err(Error::new(format!("{name} is {value} at t = {time} s")));
         }
@@ -392,16 +400,17 @@ mod tests {
 
     #[test]
     fn ranges_keep_the_extreme_samples_and_reject_non_finite_outputs() {
-        let mut ranges = [Range::EMPTY; OUTPUTS.len()];
-        record(&mut ranges, 0.0, [0.0, 5.0, 1.0]).unwrap();
-        record(&mut ranges, 1.0, [-1.0, 7.0, 1.0]).unwrap();
-        record(&mut ranges, 2.0, [2.0, 6.0, 1.0]).unwrap();
+        let mut ranges = [Range::EMPTY; 3];
+        let names = ["y", "F_1", "z"];
+        record(&mut ranges, &names, 0.0, &[0.0, 5.0, 1.0]).unwrap();
+        record(&mut ranges, &names, 1.0, &[-1.0, 7.0, 1.0]).unwrap();
+        record(&mut ranges, &names, 2.0, &[2.0, 6.0, 1.0]).unwrap();
         let sample = |time, value| Sample { time, value };
         assert_eq!((ranges[0].min, ranges[0].max), (sample(1.0, -1.0), sample(2.0, 2.0)));
         assert_eq!(ranges[1].max, sample(1.0, 7.0));
         assert_eq!(ranges[2].max, sample(0.0, 1.0), "the first of equal peaks");
-        let error = record(&mut ranges, 3.0, [0.0, f64::NAN, 0.0]).unwrap_err();
-        assert_eq!(error.to_string(), "F_v1 is NaN at t = 3 s");
+        let error = record(&mut ranges, &names, 3.0, &[0.0, f64::NAN, 0.0]).unwrap_err();
+        assert_eq!(error.to_string(), "F_1 is NaN at t = 3 s");
     }
 
     #[test]
@@ -412,8 +421,8 @@ mod tests {
 
     #[test]
     fn log_lines_undo_percent_escapes() {
-        let line = log_line("pendulum", 3, "logStatusError", "phi = 100%% off");
-        assert_eq!(line, "[fmi2Error] pendulum [logStatusError] phi = 100% off");
+        let line = log_line("m", 3, "logStatusError", "y = 100%% off");
+        assert_eq!(line, "[fmi2Error] m [logStatusError] y = 100% off");
     }
 
     #[test]

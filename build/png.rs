@@ -1,7 +1,7 @@
-//! A minimal PNG encoder: 8-bit RGB, no filtering, the image data zlib-compressed by `flate2`
-//! and the chunks checksummed by `crc32fast` (both already in the build through `zip`). Only the
-//! chunk framing is written here: the `png` crate would bring three more crates and a second
-//! `miniz_oxide` for these 20 lines.
+//! A minimal PNG encoder for the icon: 8-bit RGB, no filtering, the image data zlib-compressed
+//! by `flate2` and the chunks checksummed by `crc32fast` (both already in the workspace's lock
+//! through fmu-build's `zip`). Only the chunk framing is written here: the `png` crate would
+//! bring three more crates and a second `miniz_oxide` for these 20 lines.
 
 use flate2::write::ZlibEncoder;
 use flate2::Compression;

@@ -1,12 +1,16 @@
-//! The FMU's icon (`model.png`): the system drawn to scale from the default parameters, with a
-//! tiny anti-aliased rasteriser (coverage from the signed distance to each shape).
+//! The FMU's icon: the system drawn to scale from the start values of the build's model
+//! description, with a tiny anti-aliased rasteriser (coverage from the signed distance to each
+//! shape). The build script writes it to `$OUT_DIR/fmu/icon.png`, where fmu-build finds a
+//! model's generated assets (a variant's icon shows its own number of masses). Its tests run in
+//! `tests/build_icon.rs` (a build script's own tests do not run).
 
 use crate::png;
+use fmi_codegen::Variable;
 
 /// The icon's width and height in pixels.
 pub const SIZE: u32 = 256;
 
-/// The default geometry, read from the model description's start values.
+/// The geometry drawn, read from the model description's start values ([`geometry`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Geometry {
     /// Horizontal distance of each anchor from the pivot [m].
@@ -17,6 +21,27 @@ pub struct Geometry {
     pub l: f64,
     /// Point masses per fibre.
     pub n_masses: u32,
+}
+
+/// The start values of `a`, `d`, `l` and `n_masses` among `variables`.
+pub fn geometry(variables: &[Variable]) -> Result<Geometry, String> {
+    let start = |name: &str| {
+        variables
+            .iter()
+            .find(|v| v.name == name)
+            .and_then(|v| v.start.as_deref()?.trim().parse::<f64>().ok())
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| format!("no variable {name:?} with a numeric start value"))
+    };
+    let (a, d, l) = (start("a")?, start("d")?, start("l")?);
+    if !(a > 0.0 && l > 0.0 && (0.0..=l).contains(&d)) {
+        return Err(format!("cannot draw a = {a}, d = {d}, l = {l}"));
+    }
+    let n = start("n_masses")?;
+    if !(0.0..=1000.0).contains(&n) || n.fract() != 0.0 {
+        return Err(format!("cannot draw n_masses = {n}"));
+    }
+    Ok(Geometry { a, d, l, n_masses: n as u32 })
 }
 
 type Rgb = [f64; 3];
