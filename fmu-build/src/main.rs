@@ -53,14 +53,13 @@ Options:
   --package NAME  the workspace member to package (default: the root package)
   --manifest-path PATH
                   the package of that Cargo.toml
-  --ALIAS         an alias of [workspace.metadata.fmu-build.aliases] in the workspace's
-                  Cargo.toml (this workspace: --controller for the closed-loop example)
+  --ALIAS         a package by an alias of [workspace.metadata.fmu-build.aliases] in the
+                  workspace's Cargo.toml
   --out PATH      where to write the FMU (default: <target dir>/fmu/<modelIdentifier>.fmu; the
                   FMI 3.0 one goes beside it as <stem>-fmi3.fmu)
-  --n-masses N    a variant whose build script reads N from the variable that the package
-                  names as variant-env in [package.metadata.fmu-build] (this workspace's root
-                  package: N point masses per fibre; its own GUID, 8 N + 2 continuous states and
-                  2 N + 2 event indicators), built in <target dir>/variants/n_masses-N
+  --n-masses N    a variant (an FMI 2.0 FMU with its own model description) of a package that
+                  names variant-env in [package.metadata.fmu-build]: its build script reads N
+                  from that variable; built in <target dir>/variants/n_masses-N
   --no-run        package only: no run, hence no reference result (extra/) in the FMUs
   --platforms LIST
                   the binaries to pack: `host` (default: x86_64 Linux, built with this cargo),

@@ -20,6 +20,7 @@
 
 from __future__ import annotations
 
+import os
 import pathlib
 import re
 import sys
@@ -245,8 +246,9 @@ def declared_license(crate: str, version: str) -> str:
         if isinstance(license, dict):  # license.workspace = true
             license = tomllib.loads((REPO_ROOT / "Cargo.toml").read_text())["workspace"]["package"]["license"]
         return license
-    sources = sorted(pathlib.Path.home().glob(f".cargo/registry/src/*/{crate}-{version}/Cargo.toml"))
-    assert sources, f"{crate} {version} is not in ~/.cargo/registry"
+    cargo_home = pathlib.Path(os.environ.get("CARGO_HOME") or pathlib.Path.home() / ".cargo")
+    sources = sorted(cargo_home.glob(f"registry/src/*/{crate}-{version}/Cargo.toml"))
+    assert sources, f"{crate} {version} is not in {cargo_home}/registry"
     return tomllib.loads(sources[0].read_text())["package"]["license"]
 
 
