@@ -27,9 +27,11 @@ REPO_ROOT = Path(__file__).resolve().parents[1]
 IDENTITY_JSON = "fmu_identity.json"
 
 #: Files and directories whose content builds the FMU (relative to the repo
-#: root), the FMI layer (fmi-export/) and the generator of the Rust interface (fmi-codegen/).
+#: root), the FMI layer (fmi-export/), the generator of the Rust interface (fmi-codegen/), the
+#: build script's modules (build/: the FMI 3.0 description, the icon) and the FMU's prose (fmu/).
 SOURCE_PATHS = (
-    "Cargo.toml", "Cargo.lock", "build.rs", "src", "modelDescription", "fmu-build", "fmi-export", "fmi-codegen"
+    "Cargo.toml", "Cargo.lock", "build.rs", "build", "src", "modelDescription", "fmu", "fmu-build", "fmi-export",
+    "fmi-codegen"
 )
 _SKIP_DIRS = {"target", "__pycache__", ".git"}
 _LIB_SUFFIXES = (".so", ".dll", ".dylib")
