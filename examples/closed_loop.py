@@ -204,7 +204,8 @@ def fmu_parameters(fmu: Path, start_values: dict) -> dict:
     from fmpy import read_model_description
 
     md = read_model_description(str(fmu))
-    p = {v.name: float(v.start) for v in md.modelVariables if v.causality == "parameter" and v.type == "Real"}
+    p = {v.name: float(v.start) for v in md.modelVariables
+         if v.causality == "parameter" and v.type in ("Real", "Float64")}  # FMI 2.0, FMI 3.0
     p.update({k: float(v) for k, v in start_values.items() if k in p})
     return p
 
