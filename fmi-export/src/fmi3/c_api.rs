@@ -374,6 +374,12 @@ pub unsafe extern "C" fn fmi3EnterConfigurationMode<M: Model>(
                  entered (FMI 3.0 section 2.3.6)",
             ));
         }
+        if ctx.phase != Phase::Instantiated && !c.has_structural_parameters {
+            return Err(FmiError::error(
+                "this FMU has no structural parameters, so Reconfiguration Mode must not be \
+                 entered (FMI 3.0 section 2.3.7)",
+            ));
+        }
         if ctx.phase != Phase::Instantiated && !c.has_tunable_structural_parameters {
             return Err(FmiError::error(
                 "this FMU has no tunable structural parameters, so Reconfiguration Mode must \
@@ -879,6 +885,18 @@ unsafe fn derivative<M: Model>(
     compute: Derivative<M>,
 ) -> Fmi3Status {
     let body = |m: &mut M, ctx: &Context| {
+        // The capability first, in FMI 3.0's attribute names (the model's default methods
+        // would name FMI 2.0's providesDirectionalDerivative).
+        let c = M::CAPABILITIES;
+        let (provided, capability) = match call {
+            Call::GetAdjointDerivative => {
+                (c.provides_adjoint_derivatives, "providesAdjointDerivatives = false")
+            }
+            _ => (c.provides_directional_derivatives, "providesDirectionalDerivatives = false"),
+        };
+        if !provided {
+            return Err(FmiError::unsupported(call.name(), capability));
+        }
         // SAFETY: array sizes by the FMI contract.
         let (u, k, s, out) = unsafe {
             (
