@@ -23,10 +23,17 @@ use fmi_export::model_description::{check_set, resolve};
 use model_description::vr::{KD, KP, OMEGA, PHI, X, X_MAX};
 use model_description::{fmi3, Kind, Variable, GUID, LOG_CATEGORIES, VARIABLES};
 
-/// The Real variables `vrs` (all of this FMU's variables are Real), or the
-/// message for the first reference that is not one.
-fn variables(vrs: &[u32]) -> FmiResult<Vec<&'static Variable>> {
-    let indices = resolve(VARIABLES, Kind::Real, vrs).map_err(FmiError::error)?;
+/// The Real variables `vrs` (all of this FMU's variables are Real, FMI 3.0: Float64), or the
+/// message for the first reference that is not one, in the front end's name of the type.
+fn variables(ctx: &Context, vrs: &[u32]) -> FmiResult<Vec<&'static Variable>> {
+    let indices = resolve(VARIABLES, Kind::Real, vrs).map_err(|_| {
+        let r = vrs.iter().find(|&&r| resolve(VARIABLES, Kind::Real, &[r]).is_err());
+        FmiError::error(format!(
+            "value reference {} is not a {} variable of this FMU (see modelDescription.xml)",
+            r.expect("resolve failed for one of them"),
+            ctx.type_name(VarType::Float64)
+        ))
+    })?;
     Ok(indices.into_iter().map(|i| &VARIABLES[i]).collect())
 }
 
@@ -37,7 +44,7 @@ fn is_time(ctx: &Context, vr: u32) -> bool {
 }
 
 fn start(vr: u32) -> f64 {
-    let v = variables(&[vr]).ok().and_then(|v| v[0].start);
+    let v = VARIABLES.iter().find(|v| v.vr == vr).and_then(|v| v.start);
     v.expect("inputs and parameters have start values")
 }
 
@@ -123,7 +130,7 @@ impl Model for PdController {
     /// Get Float64 (`fmi2GetReal`): fills `values` only when every reference is known.
     fn get_float64(&mut self, ctx: &Context, vrs: &[u32], values: &mut [f64]) -> FmiResult {
         let others: Vec<u32> = vrs.iter().copied().filter(|&r| !is_time(ctx, r)).collect();
-        let mut others = variables(&others)?.into_iter();
+        let mut others = variables(ctx, &others)?.into_iter();
         for (out, &r) in values.iter_mut().zip(vrs) {
             if is_time(ctx, r) {
                 *out = self.time;
@@ -151,7 +158,7 @@ impl Model for PdController {
             )));
         }
         let initializing = matches!(ctx.phase, Phase::Instantiated | Phase::Initialization);
-        for (v, &value) in variables(vrs)?.into_iter().zip(values) {
+        for (v, &value) in variables(ctx, vrs)?.into_iter().zip(values) {
             check_set(v, value, initializing, ctx).map_err(FmiError::error)?;
             // The saturation of the law (PdLaw::command) needs a positive limit.
             if v.vr == X_MAX && value <= 0.0 {
