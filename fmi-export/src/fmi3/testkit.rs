@@ -8,7 +8,7 @@
 
 use super::c_api::Api;
 use super::types::{Fmi3FmuState, Fmi3Instance, Fmi3Status};
-use super::{Call, Interface, ModelState};
+use super::{Call, Interface, ModelState, VarType};
 use std::ptr::{null, null_mut};
 
 /// The allowed-call table of FMI 3.0 (§2.3 common states, §3.2 Model Exchange, §4.2
@@ -341,5 +341,290 @@ impl<Quiet: Fn()> StateDonor<'_, Quiet> {
             }
         };
         Some(status)
+    }
+}
+
+// ---------------------------------------------------------------- a master for any model
+
+/// The legal calls that take a fresh instance to `state` (FMI 3.0 §2.3, §3.2, §4.2), each
+/// with the model-independent arguments of [`invoke_model_independent`].
+pub fn path_to(state: ModelState) -> &'static [Call] {
+    use Call::*;
+    const RUN: [Call; 2] = [EnterInitializationMode, ExitInitializationMode];
+    match state {
+        ModelState::Instantiated => &[],
+        ModelState::ConfigurationMode => &[EnterConfigurationMode],
+        ModelState::InitializationMode => &[EnterInitializationMode],
+        ModelState::EventMode | ModelState::StepMode => &RUN,
+        ModelState::ContinuousTimeMode => &[RUN[0], RUN[1], EnterContinuousTimeMode],
+        ModelState::ReconfigurationMode => &[RUN[0], RUN[1], EnterConfigurationMode],
+        ModelState::Terminated => &[RUN[0], RUN[1], Terminate],
+        ModelState::Fatal => panic!("Fatal is not reached by a legal sequence"),
+    }
+}
+
+/// Takes the fresh instance `inst` to `state` by the calls of [`path_to`]; the call that
+/// failed, with its status, otherwise.
+///
+/// # Safety
+/// `inst` is a live instance of `api`'s model in Instantiated.
+pub unsafe fn reach(api: &Api, inst: Fmi3Instance, state: ModelState) -> Result<(), String> {
+    for &call in path_to(state) {
+        // SAFETY: the caller's live instance.
+        let status = unsafe { invoke_model_independent(api, inst, call) };
+        if status != Some(0) {
+            return Err(format!("reaching {}: {} answered {status:?}", state.name(), call.name()));
+        }
+    }
+    Ok(())
+}
+
+/// Every (interface, state, call) a sweep over `interfaces` visits: every function in each of
+/// the `states` of an interface.
+pub fn sweep(
+    interfaces: &[Interface],
+    states: impl Fn(Interface) -> Vec<ModelState>,
+) -> Vec<(Interface, ModelState, Call)> {
+    let mut all = Vec::new();
+    for &interface in interfaces {
+        for state in states(interface) {
+            all.extend(Call::all().into_iter().map(|call| (interface, state, call)));
+        }
+    }
+    all
+}
+
+/// "fmi3DoStep in Step Mode (Co-Simulation)": the case of a sweep in a failure message.
+pub fn context(interface: Interface, state: ModelState, call: Call) -> String {
+    format!("{} in {} ({})", call.name(), state.name(), interface.name())
+}
+
+/// `fmi3Get<ty>` (`get`) or `fmi3Set<ty>` of the variables `vrs` of `ty`, one value each (the
+/// type's default value when setting): the plausible typed call of a sweep, with the model's
+/// variables of that type (none: nValueReferences = 0).
+///
+/// # Safety
+/// `inst` is an instance of `api`'s model (live, or NULL or freed: the layer refuses those);
+/// each of `vrs` is a scalar.
+pub unsafe fn invoke_typed(
+    api: &Api,
+    inst: Fmi3Instance,
+    ty: VarType,
+    get: bool,
+    vrs: &[u32],
+) -> Fmi3Status {
+    type Getter<T> = unsafe extern "C" fn(Fmi3Instance, *const u32, usize, *mut T, usize) -> i32;
+    type Setter<T> = unsafe extern "C" fn(Fmi3Instance, *const u32, usize, *const T, usize) -> i32;
+    /// One value of `T` per reference.
+    unsafe fn access<T: Default + Clone>(
+        inst: Fmi3Instance,
+        vrs: &[u32],
+        get: bool,
+        getter: Getter<T>,
+        setter: Setter<T>,
+    ) -> Fmi3Status {
+        let mut values = vec![T::default(); vrs.len()];
+        let (n, v) = (vrs.len(), values.as_mut_ptr());
+        // SAFETY: arrays of `n` elements.
+        unsafe {
+            if get {
+                getter(inst, vrs.as_ptr(), n, v, n)
+            } else {
+                setter(inst, vrs.as_ptr(), n, v, n)
+            }
+        }
+    }
+    let (a, n) = (api, vrs.len());
+    // SAFETY (all arms): arrays of the lengths passed; the string, binary and clock calls pass
+    // no references (NULL with a count of 0).
+    unsafe {
+        match ty {
+            VarType::Float32 => access(inst, vrs, get, a.fmi3GetFloat32, a.fmi3SetFloat32),
+            VarType::Float64 => access(inst, vrs, get, a.fmi3GetFloat64, a.fmi3SetFloat64),
+            VarType::Int8 => access(inst, vrs, get, a.fmi3GetInt8, a.fmi3SetInt8),
+            VarType::UInt8 => access(inst, vrs, get, a.fmi3GetUInt8, a.fmi3SetUInt8),
+            VarType::Int16 => access(inst, vrs, get, a.fmi3GetInt16, a.fmi3SetInt16),
+            VarType::UInt16 => access(inst, vrs, get, a.fmi3GetUInt16, a.fmi3SetUInt16),
+            VarType::Int32 => access(inst, vrs, get, a.fmi3GetInt32, a.fmi3SetInt32),
+            VarType::UInt32 => access(inst, vrs, get, a.fmi3GetUInt32, a.fmi3SetUInt32),
+            VarType::Int64 => access(inst, vrs, get, a.fmi3GetInt64, a.fmi3SetInt64),
+            VarType::UInt64 => access(inst, vrs, get, a.fmi3GetUInt64, a.fmi3SetUInt64),
+            VarType::Boolean => access(inst, vrs, get, a.fmi3GetBoolean, a.fmi3SetBoolean),
+            _ if n > 0 => panic!("invoke_typed passes no {} values", ty.name()),
+            VarType::String if get => (a.fmi3GetString)(inst, null(), 0, null_mut(), 0),
+            VarType::String => (a.fmi3SetString)(inst, null(), 0, null(), 0),
+            VarType::Binary if get => (a.fmi3GetBinary)(inst, null(), 0, null_mut(), null_mut(), 0),
+            VarType::Binary => (a.fmi3SetBinary)(inst, null(), 0, null(), null(), 0),
+            VarType::Clock if get => (a.fmi3GetClock)(inst, null(), 0, null_mut()),
+            VarType::Clock => (a.fmi3SetClock)(inst, null(), 0, null()),
+        }
+    }
+}
+
+/// One message of an instance's logger callback: (status, category, text).
+pub type Message = (Fmi3Status, String, String);
+
+/// Checks the answer of the sweep's `call` in `state` against [`TABLE`]: allowed, no refusal
+/// of the state machine in `log` and the state of [`after`] (the state kept if the call
+/// failed); forbidden, fmi3Error, a refusal at status fmi3Error in category logStatusError
+/// that names the function, the state kept. `now` is the instance's state after the call.
+pub fn check_against_table(
+    (interface, state, call): (Interface, ModelState, Call),
+    status: Fmi3Status,
+    log: &[Message],
+    now: ModelState,
+) -> Result<(), String> {
+    let context = context(interface, state, call);
+    let refusal = log.iter().find(|m| is_state_refusal(&m.2));
+    if allowed(call, interface, state) {
+        if let Some(m) = refusal {
+            return Err(format!("{context}: allowed, but refused: {m:?}"));
+        }
+        let expected = if status <= 1 { after(call, interface, state) } else { state };
+        if now != expected {
+            return Err(format!(
+                "{context}: status {status}, in {} not {}",
+                now.name(),
+                expected.name()
+            ));
+        }
+        return Ok(());
+    }
+    if status != 3 {
+        return Err(format!("{context}: forbidden, answered {status}, not fmi3Error: {log:?}"));
+    }
+    let m = refusal.ok_or_else(|| format!("{context}: no reason logged: {log:?}"))?;
+    if (m.0, m.1.as_str()) != (3, "logStatusError") || !m.2.contains(call.name()) {
+        return Err(format!("{context}: the refusal is not an error naming the function: {m:?}"));
+    }
+    if now != state {
+        return Err(format!("{context}: a refused call changed the state to {}", now.name()));
+    }
+    Ok(())
+}
+
+/// The `fmi3LogMessageCallback` of [`Logged`]: `environment` is its message list.
+unsafe extern "C" fn record(
+    environment: super::types::Fmi3InstanceEnvironment,
+    status: Fmi3Status,
+    category: super::types::Fmi3String,
+    message: super::types::Fmi3String,
+) {
+    // SAFETY: NUL-terminated strings by the FMI contract.
+    let text = |s| unsafe { std::ffi::CStr::from_ptr(s) }.to_string_lossy().into_owned();
+    // SAFETY: the environment of a `Logged` instance, which outlives it.
+    let log = unsafe { &*(environment as *const std::sync::Mutex<Vec<Message>>) };
+    log.lock().unwrap().push((status, text(category), text(message)));
+}
+
+/// An FMI 3.0 instance of the model `M`, created through its generic C functions
+/// ([`Api::of`]) with the model's instantiation token, all log categories on and a logger
+/// that records every message; freed on drop. What a hostile suite of any model needs to
+/// drive it in-process.
+pub struct Logged<M: crate::Model> {
+    pub c: Fmi3Instance,
+    pub interface: Interface,
+    log: Box<std::sync::Mutex<Vec<Message>>>,
+    model: std::marker::PhantomData<M>,
+}
+
+impl<M: crate::Model> Logged<M> {
+    /// The functions of `M`.
+    pub const API: Api = Api::of::<M>();
+
+    /// A fresh instance of `interface` named `name` (with the feature `fault-injection`, a
+    /// `fault-injection:panic:<function>` name makes that function panic).
+    pub fn new(interface: Interface, name: &str) -> Self {
+        let log = Box::new(std::sync::Mutex::new(Vec::new()));
+        let env = &*log as *const std::sync::Mutex<Vec<Message>> as *mut std::ffi::c_void;
+        let name = std::ffi::CString::new(name).unwrap();
+        let token = M::description(super::instance::LAYOUT).token;
+        let token = std::ffi::CString::new(token).unwrap();
+        let api = Self::API;
+        // SAFETY: valid C strings; the logger and its environment (the Box) outlive the
+        // instance.
+        let c = unsafe {
+            match interface {
+                Interface::ModelExchange => (api.fmi3InstantiateModelExchange)(
+                    name.as_ptr(),
+                    token.as_ptr(),
+                    null(),
+                    false,
+                    true,
+                    env,
+                    Some(record),
+                ),
+                Interface::CoSimulation => (api.fmi3InstantiateCoSimulation)(
+                    name.as_ptr(),
+                    token.as_ptr(),
+                    null(),
+                    false,
+                    true,
+                    false,
+                    false,
+                    null(),
+                    0,
+                    env,
+                    Some(record),
+                    None,
+                ),
+            }
+        };
+        assert!(!c.is_null(), "instantiation failed: {:?}", log.lock().unwrap());
+        Self { c, interface, log, model: std::marker::PhantomData }
+    }
+
+    /// A fresh instance named `name` in `state`, reached by [`reach`]; its messages dropped.
+    pub fn reach_named(interface: Interface, state: ModelState, name: &str) -> Self {
+        let fmu = Self::new(interface, name);
+        // SAFETY: a fresh live instance.
+        if let Err(e) = unsafe { reach(&Self::API, fmu.c, state) } {
+            panic!("{e}: {:?}", fmu.take_log());
+        }
+        assert_eq!(fmu.state(), state);
+        fmu.take_log();
+        fmu
+    }
+
+    /// The layer's state of the instance (read through the layer's own lookup).
+    pub fn state(&self) -> ModelState {
+        self.with(|i| i.state)
+    }
+
+    /// `f` of the front end's instance behind the pointer.
+    pub fn with<T>(&self, f: impl FnOnce(&mut super::instance::Instance<M>) -> T) -> T {
+        // SAFETY: a live instance of `M` (this struct's), not used concurrently.
+        f(unsafe { super::instance::Instance::<M>::from_instance(self.c) }.expect("live"))
+    }
+
+    /// Takes the messages logged so far.
+    pub fn take_log(&self) -> Vec<Message> {
+        std::mem::take(&mut *self.log.lock().unwrap())
+    }
+
+    /// The texts of the messages logged so far, taken, one a line.
+    pub fn texts(&self) -> String {
+        self.take_log().iter().map(|m| m.2.as_str()).collect::<Vec<_>>().join("\n")
+    }
+
+    /// Whether the instance still works (after a refusal or a panic): fmi3Reset, then a
+    /// legal fmi3EnterInitializationMode into Initialization Mode.
+    pub fn still_usable(&self) -> Result<(), String> {
+        let api = Self::API;
+        // SAFETY: a live instance.
+        unsafe {
+            if (api.fmi3Reset)(self.c) != 0 {
+                return Err(format!("fmi3Reset failed: {:?}", self.take_log()));
+            }
+            reach(&api, self.c, ModelState::InitializationMode)
+                .map_err(|e| format!("{e}: {:?}", self.take_log()))
+        }
+    }
+}
+
+impl<M: crate::Model> Drop for Logged<M> {
+    fn drop(&mut self) {
+        // SAFETY: the instance is freed once, here.
+        unsafe { (Self::API.fmi3FreeInstance)(self.c) }
     }
 }
