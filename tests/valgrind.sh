@@ -3,9 +3,10 @@
 # tests `valgrind_workload`, `valgrind_workload_controller`, `valgrind_workload_fmi3`: instantiate/free
 # cycles, refused instantiations with NULL and non-UTF-8 arguments, rejected
 # calls, a discarded step, reset, a normal run, one dlopen/dlclose of the
-# pendulum's built library) and the FMI 3.0 hostile master tests/fmi3_abuse.rs under valgrind
-# memcheck. Fails on any memcheck error or definite/indirect leak, except the
-# known defects listed (with their fix) in tests/valgrind.supp.
+# pendulum's built library) and the FMI 3.0 hostile masters tests/fmi3_abuse.rs (pendulum) and
+# examples/pd_controller/tests/fmi3_hostile.rs (controller) under valgrind memcheck. Fails on
+# any memcheck error or definite/indirect leak, except the known defects listed (with their fix)
+# in tests/valgrind.supp.
 # Fails when valgrind is not installed (tests/run installs it). Uses
 # $CARGO_TARGET_DIR if set.
 set -euo pipefail
@@ -19,10 +20,11 @@ if ! command -v valgrind >/dev/null 2>&1; then
     exit 1
 fi
 
-# The test binary of `--test <name>` (built by `cargo test --release` before; cheap if so).
+# The test binary of `--test <name>` (built by `cargo test --release` before; cheap if so);
+# further arguments go to cargo (`-p <package>` for a test of another package).
 test_binary() {
     local bin
-    bin="$(cargo test --release --test "$1" --no-run --message-format=json 2>/dev/null |
+    bin="$(cargo test --release --test "$1" "${@:2}" --no-run --message-format=json 2>/dev/null |
         grep -o "\"executable\":\"[^\"]*$1[^\"]*\"" | tail -n1 | sed 's/^"executable":"//; s/"$//')"
     if [ -z "$bin" ] || [ ! -x "$bin" ]; then
         echo "tests/valgrind.sh: cannot locate the $1 test binary" >&2
@@ -57,7 +59,10 @@ memcheck() {
 # Assigned first: set -e stops at a binary that cannot be located.
 RESOURCES="$(test_binary abuse_resources)"
 FMI3_ABUSE="$(test_binary fmi3_abuse)"
+CONTROLLER_FMI3="$(test_binary fmi3_hostile -p pd-controller)"
 memcheck "$RESOURCES" --exact valgrind_workload valgrind_workload_controller valgrind_workload_fmi3
 # The FMI 3.0 hostile master (tests/fmi3_abuse.rs): 770 refused and allowed calls, FMU states.
 memcheck "$FMI3_ABUSE"
+# The controller's FMI 3.0 hostile master (examples/pd_controller/tests/fmi3_hostile.rs).
+memcheck "$CONTROLLER_FMI3"
 echo "valgrind memcheck: no errors, no leaks (known defects suppressed: tests/valgrind.supp)"
