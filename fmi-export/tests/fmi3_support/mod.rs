@@ -534,26 +534,9 @@ impl Fmu {
 
     pub fn reach_named(interface: Interface, state: ModelState, name: &str) -> Fmu {
         let fmu = Fmu::named(interface, true, name);
-        let steps: &[fn(&Fmu) -> Fmi3Status] = match state {
-            ModelState::Instantiated => &[],
-            ModelState::ConfigurationMode => &[Fmu::enter_configuration],
-            ModelState::InitializationMode => &[Fmu::enter_initialization],
-            ModelState::EventMode | ModelState::StepMode => {
-                &[Fmu::enter_initialization, Fmu::exit_initialization]
-            }
-            ModelState::ContinuousTimeMode => {
-                &[Fmu::enter_initialization, Fmu::exit_initialization, Fmu::enter_continuous_time]
-            }
-            ModelState::ReconfigurationMode => {
-                &[Fmu::enter_initialization, Fmu::exit_initialization, Fmu::enter_configuration]
-            }
-            ModelState::Terminated => {
-                &[Fmu::enter_initialization, Fmu::exit_initialization, Fmu::terminate]
-            }
-            ModelState::Fatal => panic!("Fatal is not reached by a legal sequence"),
-        };
-        for step in steps {
-            assert_eq!(step(&fmu), OK, "{:?}", fmu.take_log());
+        // SAFETY: a fresh live instance.
+        if let Err(e) = unsafe { fmi_export::fmi3::testkit::reach(&API, fmu.instance, state) } {
+            panic!("{e}: {:?}", fmu.take_log());
         }
         assert_eq!(fmu.state(), state);
         fmu.take_log();
