@@ -14,10 +14,11 @@ use fibre_pendulum::fmi3::types::{Fmi3Instance, Fmi3Status};
 use fibre_pendulum::fmi3::variables::scalar;
 use fibre_pendulum::model_description::{vr, Causality, Kind, Variability, VARIABLES};
 use fmi_export::fmi3::testkit::{
-    after, allowed, invoke_model_independent, is_state_refusal, states_of, StateDonor,
+    allowed, check_against_table, context, invoke_model_independent, invoke_typed,
+    reach as reach_by_legal_calls, states_of, sweep, StateDonor,
 };
 use fmi_export::fmi3::{Call, Interface, ModelState, VarType};
-use std::ptr::{null, null_mut};
+use std::ptr::null_mut;
 
 const ME: Interface = Interface::ModelExchange;
 const CS: Interface = Interface::CoSimulation;
@@ -44,27 +45,9 @@ fn sizes() -> Sizes {
 /// messages dropped.
 fn reach_named(interface: Interface, state: ModelState, name: &str) -> Instance {
     let fmu = Instance::named(interface == ME, name);
-    let enter_init = |f: &Instance| unsafe {
-        // SAFETY: live instance.
-        (API.fmi3EnterInitializationMode)(f.c, false, 0.0, 0.0, false, 0.0)
-    };
-    // SAFETY (each closure): live instance.
-    let exit_init = |f: &Instance| unsafe { (API.fmi3ExitInitializationMode)(f.c) };
-    let configure = |f: &Instance| unsafe { (API.fmi3EnterConfigurationMode)(f.c) };
-    let continuous = |f: &Instance| unsafe { (API.fmi3EnterContinuousTimeMode)(f.c) };
-    let terminate = |f: &Instance| unsafe { (API.fmi3Terminate)(f.c) };
-    type Step<'a> = &'a dyn Fn(&Instance) -> Fmi3Status;
-    let steps: Vec<Step> = match state {
-        ModelState::Instantiated => vec![],
-        ModelState::ConfigurationMode => vec![&configure],
-        ModelState::InitializationMode => vec![&enter_init],
-        ModelState::EventMode | ModelState::StepMode => vec![&enter_init, &exit_init],
-        ModelState::ContinuousTimeMode => vec![&enter_init, &exit_init, &continuous],
-        ModelState::Terminated => vec![&enter_init, &exit_init, &terminate],
-        other => panic!("{} is not reachable for the pendulum", other.name()),
-    };
-    for step in steps {
-        assert_eq!(step(&fmu), OK, "reaching {}: {:?}", state.name(), fmu.take_log());
+    // SAFETY: a fresh live instance.
+    if let Err(e) = unsafe { reach_by_legal_calls(&API, fmu.c, state) } {
+        panic!("{e}: {:?}", fmu.take_log());
     }
     assert_eq!(fmu.state(), state);
     fmu.take_log();
@@ -108,54 +91,11 @@ fn variable_of(ty: VarType) -> Option<u32> {
     }
 }
 
-/// `fmi3Get<ty>` (`get`) or `fmi3Set<ty>` of one value of the numeric or Boolean type `T`
-/// (the variable's default value when setting), of nothing for a type without variables.
-unsafe fn access<T: Default + Clone>(
-    inst: Fmi3Instance,
-    ty: VarType,
-    get: bool,
-    getter: unsafe extern "C" fn(Fmi3Instance, *const u32, usize, *mut T, usize) -> Fmi3Status,
-    setter: unsafe extern "C" fn(Fmi3Instance, *const u32, usize, *const T, usize) -> Fmi3Status,
-) -> Fmi3Status {
-    let vrs: Vec<u32> = variable_of(ty).into_iter().collect();
-    let mut values = vec![T::default(); vrs.len()];
-    let (n, v) = (vrs.len(), values.as_mut_ptr());
-    // SAFETY: arrays of `n` elements.
-    unsafe {
-        if get {
-            getter(inst, vrs.as_ptr(), n, v, n)
-        } else {
-            setter(inst, vrs.as_ptr(), n, v, n)
-        }
-    }
-}
-
-/// `fmi3Get<ty>` / `fmi3Set<ty>` with plausible arguments.
+/// `fmi3Get<ty>` / `fmi3Set<ty>` with plausible arguments (one value of [`variable_of`]).
 unsafe fn typed(inst: Fmi3Instance, ty: VarType, get: bool) -> Fmi3Status {
-    // SAFETY (all arms): arrays of the lengths passed; NULL with a count of 0.
-    unsafe {
-        match ty {
-            VarType::Float32 => access(inst, ty, get, API.fmi3GetFloat32, API.fmi3SetFloat32),
-            VarType::Float64 => access(inst, ty, get, API.fmi3GetFloat64, API.fmi3SetFloat64),
-            VarType::Int8 => access(inst, ty, get, API.fmi3GetInt8, API.fmi3SetInt8),
-            VarType::UInt8 => access(inst, ty, get, API.fmi3GetUInt8, API.fmi3SetUInt8),
-            VarType::Int16 => access(inst, ty, get, API.fmi3GetInt16, API.fmi3SetInt16),
-            VarType::UInt16 => access(inst, ty, get, API.fmi3GetUInt16, API.fmi3SetUInt16),
-            VarType::Int32 => access(inst, ty, get, API.fmi3GetInt32, API.fmi3SetInt32),
-            VarType::UInt32 => access(inst, ty, get, API.fmi3GetUInt32, API.fmi3SetUInt32),
-            VarType::Int64 => access(inst, ty, get, API.fmi3GetInt64, API.fmi3SetInt64),
-            VarType::UInt64 => access(inst, ty, get, API.fmi3GetUInt64, API.fmi3SetUInt64),
-            VarType::Boolean => access(inst, ty, get, API.fmi3GetBoolean, API.fmi3SetBoolean),
-            VarType::String if get => (API.fmi3GetString)(inst, null(), 0, null_mut(), 0),
-            VarType::String => (API.fmi3SetString)(inst, null(), 0, null(), 0),
-            VarType::Binary if get => {
-                (API.fmi3GetBinary)(inst, null(), 0, null_mut(), null_mut(), 0)
-            }
-            VarType::Binary => (API.fmi3SetBinary)(inst, null(), 0, null(), null(), 0),
-            VarType::Clock if get => (API.fmi3GetClock)(inst, null(), 0, null_mut()),
-            VarType::Clock => (API.fmi3SetClock)(inst, null(), 0, null()),
-        }
-    }
+    let vrs: Vec<u32> = variable_of(ty).into_iter().collect();
+    // SAFETY: the caller's instance; the variables are scalars.
+    unsafe { invoke_typed(&API, inst, ty, get, &vrs) }
 }
 
 /// The functions with array arguments sized by the continuous states (`nx`), the event
@@ -264,17 +204,7 @@ fn assert_still_usable(fmu: &Instance, context: &str) {
 
 /// Every (interface, state, call) the sweeps visit.
 fn combinations() -> Vec<(Interface, ModelState, Call)> {
-    let mut all = Vec::new();
-    for interface in [ME, CS] {
-        for state in reachable_states(interface) {
-            all.extend(Call::all().into_iter().map(|call| (interface, state, call)));
-        }
-    }
-    all
-}
-
-fn context(interface: Interface, state: ModelState, call: Call) -> String {
-    format!("{} in {} ({})", call.name(), state.name(), interface.name())
+    sweep(&[ME, CS], reachable_states)
 }
 
 #[test]
@@ -291,41 +221,24 @@ fn every_function_refuses_a_null_instance() {
     assert_eq!(fmu.step(0.0, 1e-3), OK, "{}", fmu.last_message());
 }
 
-/// Checks the answer to a call the table forbids: fmi3Error, a message of the state machine
-/// naming the function at status fmi3Error, the state and the model (its serialized FMU
-/// state) as `before` the call, the instance usable.
-fn assert_refused(fmu: &Instance, status: Fmi3Status, before: (ModelState, &[u8]), context: &str) {
-    let (state, model) = before;
-    let log = fmu.take_log();
-    assert_eq!(status, ERROR, "{context}: forbidden by the standard, must be fmi3Error");
-    let m = log
-        .iter()
-        .find(|m| is_state_refusal(&m.2))
-        .unwrap_or_else(|| panic!("{context}: no reason logged: {log:?}"));
-    assert_eq!((m.0, m.1.as_str()), (ERROR, "logStatusError"), "{context}");
-    assert!(m.2.contains(context.split(' ').next().unwrap()), "{context}: {}", m.2);
-    assert_eq!(fmu.state(), state, "{context}: a refused call changes no state");
-    assert!(serialized(fmu) == model, "{context}: a refused call changes nothing of the model");
-    assert_still_usable(fmu, context);
-}
-
 #[test]
 fn every_call_in_every_state_follows_the_standard_table() {
     let sizes = sizes();
     let mut cases = 0;
-    for (interface, state, call) in combinations() {
+    for case in combinations() {
+        let (interface, state, call) = case;
         let fmu = reach(interface, state);
         let context = context(interface, state, call);
         let model_before = serialized(&fmu);
         let status = invoke(&fmu, fmu.c, call, &sizes);
-        if allowed(call, interface, state) {
-            let log = fmu.take_log();
-            let refusal = log.iter().find(|m| is_state_refusal(&m.2));
-            assert!(refusal.is_none(), "{context}: allowed, but refused: {log:?}");
-            let expected = if status <= WARNING { after(call, interface, state) } else { state };
-            assert_eq!(fmu.state(), expected, "{context}: status {status}");
-        } else {
-            assert_refused(&fmu, status, (state, &model_before), &context);
+        let log = fmu.take_log();
+        if let Err(e) = check_against_table(case, status, &log, fmu.state()) {
+            panic!("{e}");
+        }
+        if !allowed(call, interface, state) {
+            let changed = serialized(&fmu) != model_before;
+            assert!(!changed, "{context}: a refused call changes nothing of the model");
+            assert_still_usable(&fmu, &context);
         }
         cases += 1;
     }
