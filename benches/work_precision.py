@@ -11,8 +11,10 @@ reference is only as good as that agreement). CPU time is the process time
 of the timed part (one thread for everything).
 
 Methods:
-  dopri5, rodas4, rkc, ros2w   the FMU through fmpy, solver = 1, 2, 3, 4,
+  dopri5, rodas4               the FMU through fmpy, solver = 1, 2,
                                stopping at every 1 ms communication point
+  rkc, ros2w                   the candidates solver = 3, 4: only with the
+                               FMU of commit af22eed (--fmu), which has them
   cvode                        SUNDIALS CVODE BDF, banded direct solver,
                                numba RHS (benches/point_mass_numba.py)
   lsoda                        ODEPACK LSODA (scipy odeint), banded
@@ -29,7 +31,7 @@ issue's grid (t_end = 10 s, both windows), which takes hours on a shared
 
     python benches/work_precision.py                      # reduced grid
     python benches/work_precision.py --full               # the full grid
-    python benches/work_precision.py --cases 10:0.017783 --methods dopri5 rkc
+    python benches/work_precision.py --cases 10:0.017783 --methods dopri5 rodas4
 """
 
 from __future__ import annotations
@@ -57,7 +59,7 @@ import reference_point_mass as ref  # noqa: E402
 from compare import DEFAULT_FMU, FmuRunner  # noqa: E402
 
 STEEL, HEAVIEST = 0.017783, 1.269  # fibre masses of the paper [kg]
-FMU_SOLVERS = {"dopri5": 1, "rodas4": 2, "rkc": 3, "ros2w": 4}
+FMU_SOLVERS = {"dopri5": 1, "rodas4": 2, "rkc": 3, "ros2w": 4}  # 3, 4: the FMU of af22eed only
 METHODS = (*FMU_SOLVERS, "cvode", "lsoda", "radau")
 TOLERANCES = (1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8)
 STEP = 1e-3

@@ -8,8 +8,8 @@
 //! cargo run --release --example solver_probe -- switches N_MASSES T_END
 //! ```
 //!
-//! `steps`: for each solver (the `solver` parameter: 1 DOPRI5, 2 Rodas4, 3
-//! RKC, 4 ROS2 W) and tolerance, CPU-independent work counters and
+//! `steps`: for each solver (the `solver` parameter: 1 DOPRI5, 2 Rodas4)
+//! and tolerance, CPU-independent work counters and
 //! `max |φ − φ_ref|` on the 1 ms samples against DOPRI5 at 1e-11 (whose
 //! agreement with Rodas4 at 1e-10 is printed first). `switches`: sign
 //! changes of the segment elongations sampled every 2 µs of a DOPRI5 run at

@@ -262,8 +262,8 @@
       description="If true, a fibre (segment) force is clamped at zero where the damping term of eq. 2 would make it negative (push); false: eq. 2 as in the paper">
       <Boolean start="false"/></ScalarVariable>
     <!-- 68 --><ScalarVariable name="solver" valueReference="122" causality="parameter" variability="fixed"
-      description="Integration method: 0 automatic (the faster for the fibres' stiffness and the tolerance), 1 Dormand-Prince 5(4) (explicit), 2 Rodas4 (stiff, banded Jacobian), 3 RKC (Runge-Kutta-Chebyshev, stabilized explicit, order 2), 4 ROS2 W-method (linearly implicit in the axial spring-dampers only, order 2)">
-      <Integer start="0" min="0" max="4"/></ScalarVariable>
+      description="Integration method: 0 automatic (the faster for the fibres' stiffness and the tolerance), 1 Dormand-Prince 5(4) (explicit), 2 Rodas4 (stiff, banded Jacobian)">
+      <Integer start="0" min="0" max="2"/></ScalarVariable>
     <!-- 69 --><ScalarVariable name="l_eq" valueReference="200" causality="calculatedParameter" variability="fixed"
       description="Fibre length at the upright equilibrium, sqrt(a^2 + d^2)">
       <Real unit="m"/></ScalarVariable>

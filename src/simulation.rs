@@ -12,9 +12,7 @@ use crate::outputs::Outputs;
 use crate::physics::excitation::{Excitation, LinearInput};
 use crate::physics::model::Model;
 use crate::physics::parameters::Parameters;
-use crate::solver::{
-    Banded, Dopri5, OdeSystem, Outcome, Rkc, Rodas4, Ros2w, SolverError, Stats, Tolerance,
-};
+use crate::solver::{Banded, Dopri5, OdeSystem, Outcome, Rodas4, SolverError, Stats, Tolerance};
 use crate::values::Values;
 use fmi_export::state_codec::{Reader, Writer};
 
@@ -59,11 +57,6 @@ impl OdeSystem for Rhs<'_> {
         true
     }
 
-    fn stiff_jacobian(&self, t: f64, y: &[f64], jac: &mut Banded) -> bool {
-        self.model.axial_jacobian(self.excitation, t, y, self.taut, jac);
-        true
-    }
-
     fn time_derivative(&self, t: f64, y: &[f64], ft: &mut [f64]) -> bool {
         self.model.time_derivative(self.excitation, t, y, self.taut, ft);
         true
@@ -100,22 +93,14 @@ pub enum Method {
     Explicit,
     /// Rodas4 with the banded Jacobian: L-stable, steps bounded by accuracy.
     Stiff,
-    /// RKC: stabilized explicit Runge–Kutta–Chebyshev of order 2, its
-    /// stages following the spectral radius.
-    Chebyshev,
-    /// ROS2 as a W-method: linearly implicit in the axial spring-dampers
-    /// only, explicit in the rest.
-    AxialImplicit,
 }
 
 impl Method {
-    /// From the value of the `solver` parameter (0..=4).
+    /// From the value of the `solver` parameter (0..=2).
     pub fn from_parameter(value: i64) -> Self {
         match value {
             1 => Method::Explicit,
             2 => Method::Stiff,
-            3 => Method::Chebyshev,
-            4 => Method::AxialImplicit,
             _ => Method::Automatic,
         }
     }
@@ -126,8 +111,6 @@ impl Method {
             Method::Automatic => 0,
             Method::Explicit => 1,
             Method::Stiff => 2,
-            Method::Chebyshev => 3,
-            Method::AxialImplicit => 4,
         }
     }
 
@@ -164,8 +147,6 @@ impl Method {
             Method::Automatic => "automatic",
             Method::Explicit => "Dormand-Prince 5(4)",
             Method::Stiff => "Rodas4 (banded Jacobian)",
-            Method::Chebyshev => "RKC (Runge-Kutta-Chebyshev, order 2)",
-            Method::AxialImplicit => "ROS2 W-method (axial spring-dampers implicit)",
         }
     }
 }
@@ -177,8 +158,6 @@ impl Method {
 enum Integrator {
     Explicit(Dopri5),
     Stiff(Rodas4),
-    Chebyshev(Rkc),
-    AxialImplicit(Ros2w),
 }
 
 impl Integrator {
@@ -193,8 +172,6 @@ impl Integrator {
         match self {
             Integrator::Explicit(s) => s.integrate(sys, t, y, t_end, max_steps),
             Integrator::Stiff(s) => s.integrate(sys, t, y, t_end, max_steps),
-            Integrator::Chebyshev(s) => s.integrate(sys, t, y, t_end, max_steps),
-            Integrator::AxialImplicit(s) => s.integrate(sys, t, y, t_end, max_steps),
         }
     }
 
@@ -202,8 +179,6 @@ impl Integrator {
         match self {
             Integrator::Explicit(s) => s.stats(),
             Integrator::Stiff(s) => s.stats(),
-            Integrator::Chebyshev(s) => s.stats(),
-            Integrator::AxialImplicit(s) => s.stats(),
         }
     }
 
@@ -211,8 +186,6 @@ impl Integrator {
         match self {
             Integrator::Explicit(s) => s.restart(),
             Integrator::Stiff(s) => s.restart(),
-            Integrator::Chebyshev(s) => s.restart(),
-            Integrator::AxialImplicit(s) => s.restart(),
         }
     }
 
@@ -220,8 +193,6 @@ impl Integrator {
         match self {
             Integrator::Explicit(s) => s.memory(),
             Integrator::Stiff(s) => s.memory(),
-            Integrator::Chebyshev(s) => s.memory(),
-            Integrator::AxialImplicit(s) => s.memory(),
         }
     }
 
@@ -229,8 +200,6 @@ impl Integrator {
         match self {
             Integrator::Explicit(s) => s.set_memory(memory, stats),
             Integrator::Stiff(s) => s.set_memory(memory, stats),
-            Integrator::Chebyshev(s) => s.set_memory(memory, stats),
-            Integrator::AxialImplicit(s) => s.set_memory(memory, stats),
         }
     }
 }
@@ -274,12 +243,6 @@ impl Simulation {
         let solver = match method {
             Method::Stiff => {
                 Integrator::Stiff(Rodas4::new(y.len(), tol, model.jacobian_bandwidth()))
-            }
-            Method::Chebyshev => {
-                Integrator::Chebyshev(Rkc::new(y.len(), tol, Some(model.jacobian_bandwidth())))
-            }
-            Method::AxialImplicit => {
-                Integrator::AxialImplicit(Ros2w::new(y.len(), tol, model.jacobian_bandwidth()))
             }
             _ => Integrator::Explicit(Dopri5::new(y.len(), tol)),
         };
@@ -534,7 +497,16 @@ impl Simulation {
             psi: input(v[5], v[6], v[7]),
         };
         let method = match r.u8()? {
-            m @ 1..=4 => Method::from_parameter(m.into()),
+            m @ 1..=2 => Method::from_parameter(m.into()),
+            m @ 3..=4 => {
+                return Err(format!(
+                "the FMU state was saved with integration method {m} ({}), which this FMU does \
+                 not contain (it ships solver 0-2; the work-precision study's candidates are \
+                 documented in docs/work_precision.md): restore it with the FMU that saved it, \
+                 or start the run afresh with solver 0, 1 or 2",
+                if m == 3 { "RKC" } else { "ROS2 W-method" }
+            ))
+            }
             m => return Err(format!("unknown integration method {m}")),
         };
         let branches_held = r.u8()? != 0;
@@ -542,8 +514,7 @@ impl Simulation {
             .map(|_| r.u8().map(|b| b != 0))
             .collect::<Result<Vec<_>, _>>()?;
         let memory_len = match method {
-            Method::Stiff | Method::Chebyshev => 3,
-            Method::AxialImplicit => 1,
+            Method::Stiff => 3,
             _ => 2,
         };
         let memory = r.f64s(memory_len, "solver memory")?;
@@ -695,6 +666,27 @@ mod tests {
             worst = worst.max((sims[0].state()[pend] - sims[1].state()[pend]).abs());
         }
         assert!(worst < 1e-6, "max |Δφ| = {worst}");
+    }
+
+    #[test]
+    fn a_state_of_a_method_this_fmu_lacks_is_refused_with_the_reason() {
+        let p = Parameters { n_masses: 2, ..Parameters::default() };
+        let exc = Excitation { x0: p.x0, f: p.f, ..Default::default() };
+        let sim = Simulation::new(&p, exc, 1e-4, 0.0, Method::Stiff);
+        let mut w = Writer { bytes: Vec::new() };
+        sim.encode(&mut w);
+        // t, the length-prefixed state, 8 excitation values, then the method.
+        let at = 8 + 8 + 8 * sim.state_count() + 8 * 8;
+        assert_eq!(w.bytes[at], 2);
+        assert!(Simulation::decode(&mut Reader::new(&w.bytes), &p, 1e-4).is_ok());
+        for (m, name) in [(3, "RKC"), (4, "ROS2 W-method")] {
+            w.bytes[at] = m;
+            let err = Simulation::decode(&mut Reader::new(&w.bytes), &p, 1e-4).unwrap_err();
+            assert!(err.contains(name) && err.contains("solver 0, 1 or 2"), "{err}");
+        }
+        w.bytes[at] = 5;
+        let err = Simulation::decode(&mut Reader::new(&w.bytes), &p, 1e-4).unwrap_err();
+        assert!(err.contains("unknown integration method 5"), "{err}");
     }
 
     #[test]

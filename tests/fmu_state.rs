@@ -87,9 +87,9 @@ fn serialized_state_continues_identically_in_a_fresh_instance() {
 
 #[test]
 fn every_solver_keeps_its_memory_in_the_serialized_state() {
-    // solver = 1..4 (DOPRI5, Rodas4, RKC, ROS2 W-method): each has its own
-    // step-size memory in the bytes; restored, the run continues bit for bit.
-    for solver in [1.0, 2.0, 3.0, 4.0] {
+    // solver = 1, 2 (DOPRI5, Rodas4): each has its own step-size memory in
+    // the bytes; restored, the run continues bit for bit.
+    for solver in [1.0, 2.0] {
         let a = Slave::new();
         assert_eq!(a.set_any("solver", solver), OK);
         a.init(1e-4);

@@ -1,6 +1,5 @@
 //! The physics of the fibre-driven inverted pendulum, independent of FMI.
 
-pub mod axial;
 pub mod excitation;
 pub mod fibre;
 pub mod fibre_grid;

@@ -13,27 +13,17 @@
 //! order, and its error estimate does not see the loss. So the solvers
 //! integrate each branch as a smooth system and stop exactly where a
 //! switching function changes sign ([`events`]), located on the dense output.
-//!
-//! Two candidates of the work-precision study (`docs/work_precision.md`),
-//! [`Rkc`] (stabilized explicit) and [`Ros2w`] (linearly implicit in the
-//! stiff part only), share the step loop of `stepping`; on this model
-//! neither beats DOPRI5 at equal accuracy, so the automatic choice ignores them.
 
 pub mod banded;
 pub mod dopri5;
 pub mod events;
-pub mod rkc;
 pub mod rodas4;
-pub mod ros2w;
-pub(crate) mod stepping;
 #[cfg(test)]
 pub(crate) mod test_systems;
 
 pub use banded::{Banded, SecondOrder};
 pub use dopri5::Dopri5;
-pub use rkc::Rkc;
 pub use rodas4::Rodas4;
-pub use ros2w::Ros2w;
 
 /// A first-order system `dy/dt = f(t, y)`.
 pub trait OdeSystem {
@@ -51,13 +41,6 @@ pub trait OdeSystem {
     /// system does not provide it (the solver then differentiates numerically).
     fn jacobian(&self, _t: f64, _y: &[f64], _jac: &mut Banded) -> bool {
         false
-    }
-
-    /// Writes the Jacobian of the stiff part of `f` (zero on entry, the band
-    /// of [`Self::bandwidth`]), for a W-method that treats only that part
-    /// implicitly ([`Ros2w`]). Default: the whole [`Self::jacobian`].
-    fn stiff_jacobian(&self, t: f64, y: &[f64], jac: &mut Banded) -> bool {
-        self.jacobian(t, y, jac)
     }
 
     /// Writes `∂f/∂t` at `(t, y)` into `ft`. Returns `false` when the system
