@@ -12,7 +12,9 @@ use crate::outputs::Outputs;
 use crate::physics::excitation::{Excitation, LinearInput};
 use crate::physics::model::Model;
 use crate::physics::parameters::Parameters;
-use crate::solver::{Banded, Dopri5, OdeSystem, Outcome, Rodas4, SolverError, Stats, Tolerance};
+use crate::solver::{
+    self, Banded, Dopri5, OdeSystem, Outcome, Rodas4, SolverError, Stats, Stepper, Tolerance,
+};
 use crate::values::Values;
 use fmi_export::state_codec::{Reader, Writer};
 
@@ -151,8 +153,50 @@ impl Method {
     }
 }
 
-/// The integrator of a simulation: one of the two one-step methods. One per
-/// simulation, so the size difference of the variants does not matter.
+/// What a simulation asks of its integrator, whatever the method.
+trait Integrate {
+    fn integrate(
+        &mut self,
+        sys: &Rhs<'_>,
+        t: &mut f64,
+        y: &mut [f64],
+        t_end: f64,
+        max_steps: u64,
+    ) -> Result<Outcome, SolverError>;
+    fn stats(&self) -> Stats;
+    fn restart(&mut self);
+    fn memory(&self) -> Vec<f64>;
+    fn set_memory(&mut self, memory: &[f64], stats: Stats);
+}
+
+impl<M: solver::Method> Integrate for Stepper<M> {
+    fn integrate(
+        &mut self,
+        sys: &Rhs<'_>,
+        t: &mut f64,
+        y: &mut [f64],
+        t_end: f64,
+        max_steps: u64,
+    ) -> Result<Outcome, SolverError> {
+        Stepper::integrate(self, sys, t, y, t_end, max_steps)
+    }
+    fn stats(&self) -> Stats {
+        Stepper::stats(self)
+    }
+    fn restart(&mut self) {
+        Stepper::restart(self)
+    }
+    fn memory(&self) -> Vec<f64> {
+        Stepper::memory(self)
+    }
+    fn set_memory(&mut self, memory: &[f64], stats: Stats) {
+        Stepper::set_memory(self, memory, stats)
+    }
+}
+
+/// The integrator of a simulation: one of the two one-step methods, used
+/// through [`Integrate`]. One per simulation, so the size difference of the
+/// variants does not matter.
 #[derive(Clone, Debug, PartialEq)]
 #[allow(clippy::large_enum_variant)]
 enum Integrator {
@@ -161,45 +205,33 @@ enum Integrator {
 }
 
 impl Integrator {
-    fn integrate<S: OdeSystem>(
-        &mut self,
-        sys: &S,
-        t: &mut f64,
-        y: &mut [f64],
-        t_end: f64,
-        max_steps: u64,
-    ) -> Result<Outcome, SolverError> {
-        match self {
-            Integrator::Explicit(s) => s.integrate(sys, t, y, t_end, max_steps),
-            Integrator::Stiff(s) => s.integrate(sys, t, y, t_end, max_steps),
+    /// The integrator of a resolved `method` for `model`'s `dim` states.
+    fn new(method: Method, model: &Model, dim: usize, tol: Tolerance) -> Self {
+        match method {
+            Method::Stiff => Integrator::Stiff(Rodas4::new(dim, tol, model.jacobian_bandwidth())),
+            _ => Integrator::Explicit(Dopri5::new(dim, tol)),
         }
     }
 
-    fn stats(&self) -> Stats {
-        match self {
-            Integrator::Explicit(s) => s.stats(),
-            Integrator::Stiff(s) => s.stats(),
+    /// The length of the memory an FMU state keeps for a resolved `method`.
+    fn memory_len(method: Method) -> usize {
+        match method {
+            Method::Stiff => Rodas4::MEMORY_LEN,
+            _ => Dopri5::MEMORY_LEN,
         }
     }
 
-    fn restart(&mut self) {
+    fn get(&self) -> &dyn Integrate {
         match self {
-            Integrator::Explicit(s) => s.restart(),
-            Integrator::Stiff(s) => s.restart(),
+            Integrator::Explicit(s) => s,
+            Integrator::Stiff(s) => s,
         }
     }
 
-    fn memory(&self) -> Vec<f64> {
+    fn get_mut(&mut self) -> &mut dyn Integrate {
         match self {
-            Integrator::Explicit(s) => s.memory(),
-            Integrator::Stiff(s) => s.memory(),
-        }
-    }
-
-    fn set_memory(&mut self, memory: &[f64], stats: Stats) {
-        match self {
-            Integrator::Explicit(s) => s.set_memory(memory, stats),
-            Integrator::Stiff(s) => s.set_memory(memory, stats),
+            Integrator::Explicit(s) => s,
+            Integrator::Stiff(s) => s,
         }
     }
 }
@@ -240,12 +272,7 @@ impl Simulation {
         let y = model.initial_state(&excitation, t_start);
         let tol = Tolerance::uniform(tolerance);
         let method = method.resolve(params, tolerance);
-        let solver = match method {
-            Method::Stiff => {
-                Integrator::Stiff(Rodas4::new(y.len(), tol, model.jacobian_bandwidth()))
-            }
-            _ => Integrator::Explicit(Dopri5::new(y.len(), tol)),
-        };
+        let solver = Integrator::new(method, &model, y.len(), tol);
         let switches = model.switch_count();
         let (taut, elongation) = (vec![false; switches], vec![0.0; switches]);
         let outputs = Outputs::default();
@@ -284,7 +311,7 @@ impl Simulation {
 
     /// Solver work so far.
     pub fn stats(&self) -> Stats {
-        self.solver.stats()
+        self.solver.get().stats()
     }
 
     /// Whether the state layout is the one the model description declares
@@ -419,7 +446,7 @@ impl Simulation {
         let tuned = excitation(params, self.excitation.x, self.excitation.psi);
         if tuned != self.excitation {
             self.excitation = tuned;
-            self.solver.restart();
+            self.solver.get_mut().restart();
         }
     }
 
@@ -439,9 +466,10 @@ impl Simulation {
                 &mut self.elongation,
             );
             let rhs = Rhs { model: &self.model, excitation: &self.excitation, taut: &self.taut };
-            let before = self.solver.stats();
+            let before = self.solver.get().stats();
             let outcome = self
                 .solver
+                .get_mut()
                 .integrate(&rhs, &mut self.t, &mut self.y, t_end, budget)
                 .map_err(|e| match e {
                     SolverError::TooManySteps { t, .. } => {
@@ -449,7 +477,7 @@ impl Simulation {
                     }
                     other => other,
                 })?;
-            let after = self.solver.stats();
+            let after = self.solver.get().stats();
             budget = budget.saturating_sub(
                 after.accepted + after.rejected - before.accepted - before.rejected,
             );
@@ -475,8 +503,8 @@ impl Simulation {
         w.u8(self.method.parameter());
         w.u8(self.branches_held as u8);
         self.taut.iter().for_each(|&b| w.u8(b as u8));
-        w.f64s(&self.solver.memory());
-        let s = self.solver.stats();
+        w.f64s(&self.solver.get().memory());
+        let s = self.solver.get().stats();
         [s.accepted, s.rejected, s.rhs_evals].into_iter().for_each(|v| w.u64(v));
     }
 
@@ -513,11 +541,7 @@ impl Simulation {
         let taut = (0..Model::new(params).switch_count())
             .map(|_| r.u8().map(|b| b != 0))
             .collect::<Result<Vec<_>, _>>()?;
-        let memory_len = match method {
-            Method::Stiff => 3,
-            _ => 2,
-        };
-        let memory = r.f64s(memory_len, "solver memory")?;
+        let memory = r.f64s(Integrator::memory_len(method), "solver memory")?;
         let stats = Stats { accepted: r.u64()?, rejected: r.u64()?, rhs_evals: r.u64()? };
         if !(t.is_finite() && y.iter().chain(&v).chain(&memory).all(|x| x.is_finite())) {
             return Err("non-finite time, state, excitation or step size".into());
@@ -525,7 +549,7 @@ impl Simulation {
         let mut sim = Simulation::new(params, excitation, tolerance, t, method);
         sim.y = y;
         (sim.branches_held, sim.taut) = (branches_held, taut);
-        sim.solver.set_memory(&memory, stats);
+        sim.solver.get_mut().set_memory(&memory, stats);
         Ok(sim)
     }
 

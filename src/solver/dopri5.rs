@@ -11,8 +11,8 @@
 //! handled by the error control: a step across a switch has a large error
 //! estimate and is retried with a smaller step.
 
-use super::events::{first_change, locate};
-use super::{OdeSystem, Outcome, SolverError, Stats, Tolerance};
+use super::stepping::{Method, Stepper, FAC_MIN, SAFETY};
+use super::{OdeSystem, Stats, Tolerance};
 
 const C2: f64 = 1.0 / 5.0;
 const C3: f64 = 3.0 / 10.0;
@@ -54,160 +54,105 @@ const D5: f64 = 701980252875.0 / 199316789632.0;
 const D6: f64 = -1453857185.0 / 822651844.0;
 const D7: f64 = 69997945.0 / 29380423.0;
 
-/// Resolution of a located switch, as a fraction of the step.
-const SWITCH_TOL: f64 = 1e-10;
-
-/// Safety factor and bounds of the step-size change per step.
-const SAFETY: f64 = 0.9;
-const FAC_MIN: f64 = 0.2;
+/// Largest `h_new/h` per step (`dopri5.f`); the smallest is [`FAC_MIN`].
 const FAC_MAX: f64 = 10.0;
 /// PI controller: `h_new = h · SAFETY · err^−(0.2 − 0.75 β) · err_old^β`.
 const BETA: f64 = 0.04;
 const EXPO: f64 = 0.2 - BETA * 0.75;
 
-/// Integrator state: tolerances, step-size memory and stage buffers.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Dopri5 {
-    tol: Tolerance,
-    /// Proposed next step size; 0 until the first step is chosen.
-    h: f64,
-    /// Error of the last accepted step (PI controller memory).
-    err_old: f64,
-    stats: Stats,
-    k: [Vec<f64>; 7],
-    stage: Vec<f64>,
-    y_new: Vec<f64>,
-    /// Switching functions at the start and the end of the step, and scratch.
-    g: [Vec<f64>; 3],
-}
+/// Dormand–Prince 5(4) on the step loop of [`Stepper`].
+pub type Dopri5 = Stepper<Dopri5Method>;
 
 impl Dopri5 {
     /// An integrator for `dim` states. Allocates here, never while stepping.
     pub fn new(dim: usize, tol: Tolerance) -> Self {
+        Stepper::with(Dopri5Method::new(dim, tol))
+    }
+}
+
+/// The method's part: tolerances, the PI controller's memory and the stage
+/// buffers.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Dopri5Method {
+    tol: Tolerance,
+    /// Error of the last accepted step (PI controller memory).
+    err_old: f64,
+    k: [Vec<f64>; 7],
+    stage: Vec<f64>,
+    y_new: Vec<f64>,
+}
+
+impl Method for Dopri5Method {
+    const ERROR_EXPONENT: f64 = 0.2;
+    const REJECT_EXPONENT: f64 = EXPO;
+    const MEMORY_LEN: usize = 1;
+
+    fn tolerance(&self) -> Tolerance {
+        self.tol
+    }
+
+    fn begin<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64], stats: &mut Stats) -> bool {
+        // The right-hand side may have changed since the last call (inputs,
+        // parameters, branches): evaluate k1 afresh instead of reusing the FSAL stage.
+        sys.rhs(t, y, &mut self.k[0]);
+        stats.rhs_evals += 1;
+        self.k[0].iter().all(|v| v.is_finite())
+    }
+
+    fn slope_and_scratch(&mut self) -> (&[f64], &mut [f64], &mut [f64]) {
+        let [k1, k2, ..] = &mut self.k;
+        (k1, &mut self.stage, k2)
+    }
+
+    fn try_step(&mut self, sys: &impl OdeSystem, t: f64, y: &[f64], h: f64, n: &mut Stats) -> f64 {
+        n.rhs_evals += 6;
+        self.step(sys, t, y, h)
+    }
+
+    fn propose(&mut self, h: f64, err: f64) -> f64 {
+        let fac =
+            (err.powf(EXPO) / self.err_old.powf(BETA) / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
+        self.err_old = err.max(1e-4);
+        h / fac
+    }
+
+    fn end(&self) -> &[f64] {
+        &self.y_new
+    }
+
+    fn dense(&mut self, y: &[f64], h: f64, theta: f64) -> &[f64] {
+        self.interpolate(y, h, theta);
+        &self.stage
+    }
+
+    fn advance<S: OdeSystem>(&mut self, _: &S, _: f64, _: &[f64], _: &mut Stats) -> bool {
+        // FSAL: f at the end of the step is the next step's k1 (its
+        // finiteness entered the error estimate through E7).
+        self.k.swap(0, 6);
+        true
+    }
+
+    fn memory(&self) -> Vec<f64> {
+        vec![self.err_old]
+    }
+
+    fn set_memory(&mut self, memory: &[f64]) {
+        self.err_old = memory[0];
+    }
+
+    fn restart(&mut self) {
+        self.err_old = 1e-4;
+    }
+}
+
+impl Dopri5Method {
+    fn new(dim: usize, tol: Tolerance) -> Self {
         Self {
             tol,
-            h: 0.0,
             err_old: 1e-4,
-            stats: Stats::default(),
             k: std::array::from_fn(|_| vec![0.0; dim]),
             stage: vec![0.0; dim],
             y_new: vec![0.0; dim],
-            g: Default::default(),
-        }
-    }
-
-    /// The step-size memory that, with the state, determines the next steps
-    /// (`h`, the last error): what an FMU state must keep.
-    pub fn memory(&self) -> Vec<f64> {
-        vec![self.h, self.err_old]
-    }
-
-    /// Restores [`Self::memory`] and the counters.
-    pub fn set_memory(&mut self, memory: &[f64], stats: Stats) {
-        (self.h, self.err_old) = (memory[0], memory[1]);
-        self.stats = stats;
-    }
-
-    /// Work counters since construction.
-    pub fn stats(&self) -> Stats {
-        self.stats
-    }
-
-    /// Forgets the step-size history (after a discontinuous change of the
-    /// state or the right-hand side).
-    pub fn restart(&mut self) {
-        self.h = 0.0;
-        self.err_old = 1e-4;
-    }
-
-    /// Advances `y` from `*t` to exactly `t_end`, taking at most `max_steps`
-    /// attempted steps, or stops just past the first sign change of a
-    /// switching function ([`Outcome::Switched`]). On error `*t` and `y` hold
-    /// the last accepted step.
-    pub fn integrate<S: OdeSystem>(
-        &mut self,
-        sys: &S,
-        t: &mut f64,
-        y: &mut [f64],
-        t_end: f64,
-        max_steps: u64,
-    ) -> Result<Outcome, SolverError> {
-        if t_end <= *t {
-            return Ok(Outcome::Reached);
-        }
-        // The right-hand side may have changed since the last call (inputs,
-        // parameters, branches): evaluate k1 afresh instead of reusing the FSAL stage.
-        sys.rhs(*t, y, &mut self.k[0]);
-        self.stats.rhs_evals += 1;
-        if !self.k[0].iter().all(|v| v.is_finite()) {
-            return Err(SolverError::NonFinite { t: *t });
-        }
-        let switches = sys.switch_count();
-        if self.g[0].len() != switches {
-            self.g = std::array::from_fn(|_| vec![0.0; switches]); // once per system
-        }
-        sys.switches(*t, y, &mut self.g[0]);
-        if self.h == 0.0 {
-            // Not bounded by t_end − t: the last step is cut to fit anyway,
-            // and a tiny first interval must not leave a tiny proposal.
-            self.h = self.initial_step(sys, *t, y);
-        }
-        let mut attempts = 0;
-        let mut last_rejected = false;
-        loop {
-            attempts += 1;
-            if attempts > max_steps {
-                return Err(SolverError::TooManySteps { t: *t, steps: max_steps });
-            }
-            let remaining = t_end - *t;
-            // Stretch the last step slightly rather than leave a sliver.
-            let last = 1.01 * self.h >= remaining;
-            let h = if last { remaining } else { self.h };
-            let err = self.try_step(sys, *t, y, h);
-            if err <= 1.0 {
-                self.stats.accepted += 1;
-                let fac = (err.powf(EXPO) / self.err_old.powf(BETA) / SAFETY)
-                    .clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
-                let mut h_new = h / fac;
-                if last_rejected {
-                    h_new = h_new.min(h);
-                }
-                // A step shortened to hit t_end says little about the step
-                // the solution allows: keep the earlier proposal if larger.
-                self.h = if last && h < self.h && h_new >= h { self.h.max(h_new) } else { h_new };
-                self.err_old = err.max(1e-4);
-                last_rejected = false;
-                let t_new = if last { t_end } else { *t + h };
-                sys.switches(t_new, &self.y_new, &mut self.g[1]);
-                if first_change(&self.g[0], &self.g[1]).is_some() {
-                    // The step integrated the old branches throughout: keep
-                    // it up to the switch, from the dense output.
-                    let theta = self.locate_switch(sys, *t, y, h);
-                    self.dense(y, h, theta);
-                    y.copy_from_slice(&self.stage);
-                    *t = if theta == 1.0 { t_new } else { *t + theta * h };
-                    return Ok(Outcome::Switched);
-                }
-                *t = t_new;
-                y.copy_from_slice(&self.y_new);
-                self.k.swap(0, 6);
-                self.g.swap(0, 1);
-                if last {
-                    return Ok(Outcome::Reached);
-                }
-            } else {
-                self.stats.rejected += 1;
-                let shrink = if err.is_finite() {
-                    (err.powf(EXPO) / SAFETY).min(1.0 / FAC_MIN)
-                } else {
-                    10.0
-                };
-                self.h = h / shrink;
-                last_rejected = true;
-            }
-            if self.h <= 16.0 * f64::EPSILON * t.abs().max(1.0) {
-                return Err(SolverError::StepTooSmall { t: *t, h: self.h });
-            }
         }
     }
 
@@ -215,7 +160,7 @@ impl Dopri5 {
     /// stages in `k`), into `stage`:
     /// `y(θ) = y + θ (Δ + (1 − θ) (B + θ (Δ − h k7 − B + (1 − θ) h Σ d_i k_i)))`
     /// with `Δ = y_new − y`, `B = h k1 − Δ` (Hairer's `contd5`).
-    fn dense(&mut self, y: &[f64], h: f64, theta: f64) {
+    fn interpolate(&mut self, y: &[f64], h: f64, theta: f64) {
         let n = y.len();
         let [k1, _, k3, k4, k5, k6, k7] = self.k.each_ref().map(|k| &k[..n]);
         let (out, y_new) = (&mut self.stage[..n], &self.y_new[..n]);
@@ -230,22 +175,10 @@ impl Dopri5 {
         }
     }
 
-    /// Fraction θ of the step from `(t, y)` of size `h` just past the first
-    /// sign change between `g[0]` (start) and `g[1]` (end).
-    fn locate_switch<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64], h: f64) -> f64 {
-        let [g0, g1, mut scratch] = std::mem::take(&mut self.g);
-        let theta = locate(&g0, &g1, SWITCH_TOL, &mut scratch, |theta, g| {
-            self.dense(y, h, theta);
-            sys.switches(t + theta * h, &self.stage, g);
-        });
-        self.g = [g0, g1, scratch];
-        theta
-    }
-
     /// One step of size `h` from `(t, y)` with `k[0] = f(t, y)`. Leaves the
     /// fifth-order result in `y_new`, `f(t + h, y_new)` in `k[6]`, and returns
     /// the scaled RMS error estimate (infinite when not finite).
-    fn try_step<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64], h: f64) -> f64 {
+    fn step<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64], h: f64) -> f64 {
         let n = y.len();
         let [k1, k2, k3, k4, k5, k6, k7] = self.k.each_mut().map(|k| &mut k[..n]);
         let (s, y_new) = (&mut self.stage[..n], &mut self.y_new[..n]);
@@ -276,7 +209,6 @@ impl Dopri5 {
                 y[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
         }
         sys.rhs(t + h, y_new, k7);
-        self.stats.rhs_evals += 6;
         let mut sum = 0.0;
         for i in 0..y.len() {
             let e =
@@ -293,47 +225,22 @@ impl Dopri5 {
             f64::INFINITY
         }
     }
-
-    /// Initial step size (Hairer et al., II.4): an explicit Euler step of a
-    /// size derived from `|y|` and `|f|`, then the size that would make the
-    /// fifth-order error term match the tolerance.
-    fn initial_step<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64]) -> f64 {
-        let tol = self.tol;
-        let norm = |v: &[f64], y: &[f64]| {
-            let s: f64 =
-                v.iter().zip(y).map(|(v, y)| (v / (tol.atol + tol.rtol * y.abs())).powi(2)).sum();
-            (s / v.len() as f64).sqrt()
-        };
-        let (d0, d1) = (norm(y, y), norm(&self.k[0], y));
-        let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
-        for (i, s) in self.stage.iter_mut().enumerate() {
-            *s = y[i] + h0 * self.k[0][i];
-        }
-        sys.rhs(t + h0, &self.stage, &mut self.k[1]);
-        self.stats.rhs_evals += 1;
-        for (i, d) in self.y_new.iter_mut().enumerate() {
-            *d = self.k[1][i] - self.k[0][i];
-        }
-        let d2 = norm(&self.y_new, y) / h0;
-        let h1 =
-            if d1.max(d2) <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { (0.01 / d1.max(d2)).powf(0.2) };
-        (100.0 * h0).min(h1)
-    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::super::test_systems::{Blowup, Fall, Oscillator};
+    use super::super::{Outcome, SolverError};
     use super::*;
 
     fn error_of_fixed_steps(n: usize) -> f64 {
-        let mut s = Dopri5::new(2, Tolerance::uniform(1.0));
+        let mut s = Dopri5Method::new(2, Tolerance::uniform(1.0));
         let (mut t, y) = (0.0, [1.0, 0.0]);
         let mut y = y.to_vec();
         let h = 1.0 / n as f64;
         for _ in 0..n {
             Oscillator.rhs(t, &y, &mut s.k[0]);
-            s.try_step(&Oscillator, t, &y, h);
+            s.step(&Oscillator, t, &y, h);
             y.copy_from_slice(&s.y_new);
             t += h;
         }
@@ -382,11 +289,11 @@ mod tests {
     #[test]
     fn dense_output_has_local_order_five() {
         let midpoint_error = |h: f64| {
-            let mut s = Dopri5::new(2, Tolerance::uniform(1.0));
+            let mut s = Dopri5Method::new(2, Tolerance::uniform(1.0));
             let y = [1.0, 0.0];
             Oscillator.rhs(0.0, &y, &mut s.k[0]);
-            s.try_step(&Oscillator, 0.0, &y, h);
-            s.dense(&y, h, 0.5);
+            s.step(&Oscillator, 0.0, &y, h);
+            s.interpolate(&y, h, 0.5);
             (s.stage[0] - (0.5 * h).cos()).abs() + (s.stage[1] + (0.5 * h).sin()).abs()
         };
         let order = (midpoint_error(0.2) / midpoint_error(0.1)).log2();

@@ -1,5 +1,8 @@
 //! Location of sign changes of switching functions within a step.
 
+/// Resolution of a located switch, as a fraction of the step.
+pub const SWITCH_TOL: f64 = 1e-10;
+
 /// `g > 0` is one branch, `g <= 0` the other.
 #[inline]
 pub fn side(g: f64) -> bool {

@@ -18,12 +18,14 @@ pub mod banded;
 pub mod dopri5;
 pub mod events;
 pub mod rodas4;
+pub mod stepping;
 #[cfg(test)]
 pub(crate) mod test_systems;
 
 pub use banded::{Banded, SecondOrder};
 pub use dopri5::Dopri5;
 pub use rodas4::Rodas4;
+pub use stepping::{Method, Stepper};
 
 /// A first-order system `dy/dt = f(t, y)`.
 pub trait OdeSystem {

@@ -40,8 +40,8 @@
 //! changes a sign is cut at the root, located on the dense output.
 
 use super::banded::{Banded, SecondOrder};
-use super::events::{first_change, locate};
-use super::{OdeSystem, Outcome, SolverError, Stats, Tolerance};
+use super::stepping::{Method, Stepper, FAC_MIN, SAFETY};
+use super::{OdeSystem, Stats, Tolerance};
 
 const GAMMA: f64 = 0.25;
 const C2: f64 = 0.386;
@@ -89,28 +89,43 @@ const D33: f64 = 0.164_308_432_089_247_8e2;
 const D34: f64 = 0.247_672_251_141_838_6e2;
 const D35: f64 = -0.659_438_912_571_687_2e1;
 
-/// Resolution of a located switch, as a fraction of the step.
-const SWITCH_TOL: f64 = 1e-10;
-
-/// Safety factor and bounds of `h_new/h` (`rodas.f` defaults).
-const SAFETY: f64 = 0.9;
-const FAC_MIN: f64 = 0.2;
+/// Largest `h_new/h` per step (`rodas.f` default); the smallest is [`FAC_MIN`].
 const FAC_MAX: f64 = 6.0;
 /// Error exponent `1/(q + 1)` for the order-3 estimate.
 const EXPO: f64 = 0.25;
 
-/// Integrator state: tolerances, step-size memory, Jacobian, LU and stage
-/// buffers.
+/// Rodas4 on the step loop of [`Stepper`].
+pub type Rodas4 = Stepper<Rodas4Method>;
+
+impl Rodas4 {
+    /// An integrator for `dim` states whose Jacobian has `kl` sub- and `ku`
+    /// superdiagonals (`(dim − 1, dim − 1)` for a dense one). Allocates here,
+    /// never while stepping. Its `integrate` panics if the system's band
+    /// exceeds this one.
+    pub fn new(dim: usize, tol: Tolerance, bandwidth: (usize, usize)) -> Self {
+        Stepper::with(Rodas4Method::new(dim, tol, bandwidth))
+    }
+
+    /// Jacobian evaluations (analytic or numerical) since construction.
+    pub fn jacobians(&self) -> u64 {
+        self.method.jacobians
+    }
+
+    /// LU factorisations since construction.
+    pub fn factorisations(&self) -> u64 {
+        self.method.factorisations
+    }
+}
+
+/// The method's part: tolerances, Gustafsson's controller memory, Jacobian,
+/// LU and stage buffers.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Rodas4 {
+pub struct Rodas4Method {
     tol: Tolerance,
-    /// Proposed next step size; 0 until the first step is chosen.
-    h: f64,
     /// Last accepted step and its error, for Gustafsson's controller
     /// (`h_acc = 0`: none yet).
     h_acc: f64,
     err_acc: f64,
-    stats: Stats,
     jacobians: u64,
     factorisations: u64,
     jac: Banded,
@@ -125,97 +140,25 @@ pub struct Rodas4 {
     work: Vec<f64>,
     /// Increments of the finite-difference Jacobian.
     delta: Vec<f64>,
-    /// Switching functions at the start and the end of the step, and scratch.
-    g: [Vec<f64>; 3],
     /// The reduced linear solver of a second-order system
     /// ([`OdeSystem::velocity_of`]), read on the first call.
     second: Option<SecondOrder>,
     structure_read: bool,
+    /// Whether `jac` and `ft` belong to the point `f0` was evaluated at (a
+    /// rejected step keeps them).
+    fresh: bool,
 }
 
-impl Rodas4 {
-    /// An integrator for `dim` states whose Jacobian has `kl` sub- and `ku`
-    /// superdiagonals (`(dim − 1, dim − 1)` for a dense one). Allocates here,
-    /// never while stepping.
-    pub fn new(dim: usize, tol: Tolerance, bandwidth: (usize, usize)) -> Self {
-        let (kl, ku) = bandwidth;
-        let v = || vec![0.0; dim];
-        Self {
-            tol,
-            h: 0.0,
-            h_acc: 0.0,
-            err_acc: 1e-2,
-            stats: Stats::default(),
-            jacobians: 0,
-            factorisations: 0,
-            jac: Banded::new(dim, kl, ku),
-            // The LU's U needs kl + ku superdiagonals: Banded reserves them.
-            lu: Banded::new(dim, kl, ku),
-            k: std::array::from_fn(|_| v()),
-            f0: v(),
-            ft: v(),
-            stage: v(),
-            work: v(),
-            delta: v(),
-            g: Default::default(),
-            second: None,
-            structure_read: false,
-        }
+impl Method for Rodas4Method {
+    const ERROR_EXPONENT: f64 = EXPO;
+    const REJECT_EXPONENT: f64 = EXPO;
+    const MEMORY_LEN: usize = 2;
+
+    fn tolerance(&self) -> Tolerance {
+        self.tol
     }
 
-    /// The step-size memory that, with the state, determines the next steps
-    /// (`h`, the last accepted step and its error): what an FMU state keeps.
-    pub fn memory(&self) -> Vec<f64> {
-        vec![self.h, self.h_acc, self.err_acc]
-    }
-
-    /// Restores [`Self::memory`] and the counters.
-    pub fn set_memory(&mut self, memory: &[f64], stats: Stats) {
-        (self.h, self.h_acc, self.err_acc) = (memory[0], memory[1], memory[2]);
-        self.stats = stats;
-    }
-
-    /// Work counters since construction (`rhs_evals` includes the
-    /// evaluations for finite-difference Jacobians and `∂f/∂t`).
-    pub fn stats(&self) -> Stats {
-        self.stats
-    }
-
-    /// Jacobian evaluations (analytic or numerical) since construction.
-    pub fn jacobians(&self) -> u64 {
-        self.jacobians
-    }
-
-    /// LU factorisations since construction.
-    pub fn factorisations(&self) -> u64 {
-        self.factorisations
-    }
-
-    /// Forgets the step-size history (after a discontinuous change of the
-    /// state or the right-hand side).
-    pub fn restart(&mut self) {
-        self.h = 0.0;
-        self.h_acc = 0.0;
-        self.err_acc = 1e-2;
-    }
-
-    /// Advances `y` from `*t` to exactly `t_end`, taking at most `max_steps`
-    /// attempted steps, or stops just past the first sign change of a
-    /// switching function ([`Outcome::Switched`]), located on the dense
-    /// output. On error `*t` and `y` hold the last accepted step.
-    ///
-    /// Panics if `sys.bandwidth()` exceeds the band given to [`Self::new`].
-    pub fn integrate<S: OdeSystem>(
-        &mut self,
-        sys: &S,
-        t: &mut f64,
-        y: &mut [f64],
-        t_end: f64,
-        max_steps: u64,
-    ) -> Result<Outcome, SolverError> {
-        if t_end <= *t {
-            return Ok(Outcome::Reached);
-        }
+    fn begin<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64], stats: &mut Stats) -> bool {
         if let Some((kl, ku)) = sys.bandwidth() {
             let (skl, sku) = self.jac.bandwidth();
             let n1 = y.len().saturating_sub(1);
@@ -232,103 +175,101 @@ impl Rodas4 {
         }
         // The right-hand side may have changed since the last call (inputs,
         // parameters, branches): evaluate everything at the start point afresh.
-        sys.rhs(*t, y, &mut self.f0);
-        self.stats.rhs_evals += 1;
-        if !self.f0.iter().all(|v| v.is_finite()) {
-            return Err(SolverError::NonFinite { t: *t });
+        self.fresh = false;
+        sys.rhs(t, y, &mut self.f0);
+        stats.rhs_evals += 1;
+        self.f0.iter().all(|v| v.is_finite())
+    }
+
+    fn slope_and_scratch(&mut self) -> (&[f64], &mut [f64], &mut [f64]) {
+        (&self.f0, &mut self.stage, &mut self.work)
+    }
+
+    fn try_step(&mut self, sys: &impl OdeSystem, t: f64, y: &[f64], h: f64, n: &mut Stats) -> f64 {
+        if !self.fresh {
+            self.prepare(sys, t, y, n);
+            self.fresh = true;
         }
-        let switches = sys.switch_count();
-        if self.g[0].len() != switches {
-            self.g = std::array::from_fn(|_| vec![0.0; switches]); // once per system
+        n.rhs_evals += 5;
+        self.step(sys, t, y, h)
+    }
+
+    fn propose(&mut self, h: f64, err: f64) -> f64 {
+        let mut fac = (err.powf(EXPO) / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
+        if self.h_acc > 0.0 {
+            // Gustafsson: the error trend of the last two accepted steps.
+            let err2 = err * err / self.err_acc;
+            let gus =
+                (self.h_acc / h * err2.powf(EXPO) / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
+            fac = fac.max(gus);
         }
-        sys.switches(*t, y, &mut self.g[0]);
-        if self.h == 0.0 {
-            self.h = self.initial_step(sys, *t, y, t_end - *t);
-        }
-        // Whether `jac`, `ft` and `f0` belong to the current (t, y).
-        let mut fresh = false;
-        let mut attempts = 0;
-        let mut last_rejected = false;
-        loop {
-            attempts += 1;
-            if attempts > max_steps {
-                return Err(SolverError::TooManySteps { t: *t, steps: max_steps });
-            }
-            let remaining = t_end - *t;
-            // Stretch the last step slightly rather than leave a sliver.
-            let last = 1.01 * self.h >= remaining;
-            let h = if last { remaining } else { self.h };
-            if !fresh {
-                self.prepare(sys, *t, y);
-                fresh = true;
-            }
-            let err = self.try_step(sys, *t, y, h);
-            if err <= 1.0 {
-                self.stats.accepted += 1;
-                let mut fac = (err.powf(EXPO) / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
-                if self.h_acc > 0.0 {
-                    // Gustafsson: the error trend of the last two accepted steps.
-                    let err2 = err * err / self.err_acc;
-                    let gus = (self.h_acc / h * err2.powf(EXPO) / SAFETY)
-                        .clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
-                    fac = fac.max(gus);
-                }
-                self.h_acc = h;
-                self.err_acc = err.max(1e-2);
-                let mut h_new = h / fac;
-                if last_rejected {
-                    h_new = h_new.min(h);
-                }
-                // A step shortened to hit t_end says little about the step
-                // the solution allows: keep the earlier proposal if larger.
-                self.h = if last && h < self.h && h_new >= h { self.h.max(h_new) } else { h_new };
-                last_rejected = false;
-                let t_new = if last { t_end } else { *t + h };
-                sys.switches(t_new, &self.stage, &mut self.g[1]);
-                if first_change(&self.g[0], &self.g[1]).is_some() {
-                    // The step integrated the old branches throughout: keep
-                    // it up to the switch, from the dense output.
-                    let theta = self.locate_switch(sys, *t, y, h);
-                    self.dense(y, theta);
-                    y.copy_from_slice(&self.work);
-                    *t = if theta == 1.0 { t_new } else { *t + theta * h };
-                    return Ok(Outcome::Switched);
-                }
-                *t = t_new;
-                y.copy_from_slice(&self.stage);
-                self.g.swap(0, 1);
-                if last {
-                    return Ok(Outcome::Reached);
-                }
-                sys.rhs(*t, y, &mut self.f0);
-                self.stats.rhs_evals += 1;
-                if !self.f0.iter().all(|v| v.is_finite()) {
-                    return Err(SolverError::NonFinite { t: *t });
-                }
-                fresh = false;
-            } else {
-                self.stats.rejected += 1;
-                let shrink = if err.is_finite() {
-                    (err.powf(EXPO) / SAFETY).min(1.0 / FAC_MIN)
-                } else {
-                    1.0 / FAC_MIN
-                };
-                self.h = h / shrink;
-                last_rejected = true;
-            }
-            if self.h <= 16.0 * f64::EPSILON * t.abs().max(1.0) {
-                return Err(SolverError::StepTooSmall { t: *t, h: self.h });
-            }
+        self.h_acc = h;
+        self.err_acc = err.max(1e-2);
+        h / fac
+    }
+
+    fn end(&self) -> &[f64] {
+        &self.stage
+    }
+
+    fn dense(&mut self, y: &[f64], _h: f64, theta: f64) -> &[f64] {
+        self.interpolate(y, theta);
+        &self.work
+    }
+
+    fn advance<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64], stats: &mut Stats) -> bool {
+        self.fresh = false;
+        sys.rhs(t, y, &mut self.f0);
+        stats.rhs_evals += 1;
+        self.f0.iter().all(|v| v.is_finite())
+    }
+
+    fn memory(&self) -> Vec<f64> {
+        vec![self.h_acc, self.err_acc]
+    }
+
+    fn set_memory(&mut self, memory: &[f64]) {
+        (self.h_acc, self.err_acc) = (memory[0], memory[1]);
+    }
+
+    fn restart(&mut self) {
+        self.h_acc = 0.0;
+        self.err_acc = 1e-2;
+    }
+}
+
+impl Rodas4Method {
+    fn new(dim: usize, tol: Tolerance, bandwidth: (usize, usize)) -> Self {
+        let (kl, ku) = bandwidth;
+        let v = || vec![0.0; dim];
+        Self {
+            tol,
+            h_acc: 0.0,
+            err_acc: 1e-2,
+            jacobians: 0,
+            factorisations: 0,
+            jac: Banded::new(dim, kl, ku),
+            // The LU's U needs kl + ku superdiagonals: Banded reserves them.
+            lu: Banded::new(dim, kl, ku),
+            k: std::array::from_fn(|_| v()),
+            f0: v(),
+            ft: v(),
+            stage: v(),
+            work: v(),
+            delta: v(),
+            second: None,
+            structure_read: false,
+            fresh: false,
         }
     }
 
     /// With `f0 = f(t, y)`: the Jacobian and `∂f/∂t` at `(t, y)`, from the
     /// system if it provides them, else by finite differences.
-    fn prepare<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64]) {
+    fn prepare<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64], stats: &mut Stats) {
         self.jacobians += 1;
         self.jac.fill_zero();
         if !sys.jacobian(t, y, &mut self.jac) {
-            self.numerical_jacobian(sys, t, y);
+            self.numerical_jacobian(sys, t, y, stats);
         }
         if sys.time_derivative(t, y, &mut self.ft) {
             return;
@@ -341,7 +282,7 @@ impl Rodas4 {
             (t + d) - t
         };
         sys.rhs(t + dt, y, &mut self.ft);
-        self.stats.rhs_evals += 1;
+        stats.rhs_evals += 1;
         for (ft, f0) in self.ft.iter_mut().zip(&self.f0) {
             *ft = (*ft - f0) / dt;
         }
@@ -351,7 +292,7 @@ impl Rodas4 {
     /// `kl + ku + 1` apart touch disjoint rows, so one evaluation perturbs a
     /// whole group of them (Curtis, Powell & Reid, IMA J. Appl. Math. 13,
     /// 1974). Increment `sqrt(u · max(1e-5, |y_j|))` as in `rodas.f`.
-    fn numerical_jacobian<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64]) {
+    fn numerical_jacobian<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64], stats: &mut Stats) {
         let n = y.len();
         let (kl, ku) = self.jac.bandwidth();
         let groups = (kl + ku + 1).min(n);
@@ -364,7 +305,7 @@ impl Rodas4 {
                 self.delta[j] = s[j] - y[j];
             }
             sys.rhs(t, s, &mut self.work);
-            self.stats.rhs_evals += 1;
+            stats.rhs_evals += 1;
             for j in (g..n).step_by(groups) {
                 s[j] = y[j];
                 let inv = 1.0 / self.delta[j];
@@ -378,7 +319,7 @@ impl Rodas4 {
     /// One step of size `h` from `(t, y)` with `f0`, `jac` and `ft` at that
     /// point. Leaves `y_1` in `stage` and returns the scaled RMS error
     /// estimate (infinite when not finite or when `I/(hγ) − J` is singular).
-    fn try_step<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64], h: f64) -> f64 {
+    fn step<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64], h: f64) -> f64 {
         let alpha = 1.0 / (h * GAMMA);
         self.factorisations += 1;
         let factored = match &mut self.second {
@@ -454,7 +395,6 @@ impl Rodas4 {
                 w[i] + hi * (C61 * k1[i] + C62 * k2[i] + C63 * k3[i] + C64 * k4[i] + C65 * k5[i]);
         }
         solve(k6);
-        self.stats.rhs_evals += 5;
         let mut sum = 0.0;
         for i in 0..n {
             s[i] += k6[i];
@@ -471,7 +411,7 @@ impl Rodas4 {
 
     /// The state at `t + θh` of the step just taken from `y` (to `y_1` in
     /// `stage`, stages in `k`), into `work` (`rodas.f`, `CONTRO`).
-    fn dense(&mut self, y: &[f64], theta: f64) {
+    fn interpolate(&mut self, y: &[f64], theta: f64) {
         let n = y.len();
         let [k1, k2, k3, k4, k5, _] = self.k.each_ref().map(|k| &k[..n]);
         let (out, y1) = (&mut self.work[..n], &self.stage[..n]);
@@ -482,52 +422,12 @@ impl Rodas4 {
             out[i] = th1 * y[i] + theta * (y1[i] + th1 * (c3 + theta * c4));
         }
     }
-
-    /// Fraction θ of the step from `(t, y)` of size `h` just past the first
-    /// sign change between `g[0]` (start) and `g[1]` (end).
-    fn locate_switch<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64], h: f64) -> f64 {
-        let [g0, g1, mut scratch] = std::mem::take(&mut self.g);
-        let theta = locate(&g0, &g1, SWITCH_TOL, &mut scratch, |theta, g| {
-            self.dense(y, theta);
-            sys.switches(t + theta * h, &self.work, g);
-        });
-        self.g = [g0, g1, scratch];
-        theta
-    }
-
-    /// Initial step size (Hairer et al. I, II.4, with the error exponent of
-    /// order 3): an explicit Euler probe from `|y|`, `|f|`, then the step
-    /// whose local error term would match the tolerance. Bounded by `span`.
-    fn initial_step<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64], span: f64) -> f64 {
-        let tol = self.tol;
-        let norm = |v: &[f64], y: &[f64]| {
-            let s: f64 =
-                v.iter().zip(y).map(|(v, y)| (v / (tol.atol + tol.rtol * y.abs())).powi(2)).sum();
-            (s / v.len().max(1) as f64).sqrt()
-        };
-        let (d0, d1) = (norm(y, y), norm(&self.f0, y));
-        let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 }.min(span);
-        for (i, s) in self.stage.iter_mut().enumerate() {
-            *s = y[i] + h0 * self.f0[i];
-        }
-        sys.rhs(t + h0, &self.stage, &mut self.work);
-        self.stats.rhs_evals += 1;
-        for (w, f) in self.work.iter_mut().zip(&self.f0) {
-            *w -= f;
-        }
-        let d2 = norm(&self.work, y) / h0;
-        let h1 = if d1.max(d2) <= 1e-15 {
-            (h0 * 1e-3).max(1e-6)
-        } else {
-            (0.01 / d1.max(d2)).powf(EXPO)
-        };
-        (100.0 * h0).min(h1).min(span)
-    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::super::test_systems::{Blowup, Fall};
+    use super::super::{Outcome, SolverError};
     use super::*;
     use crate::solver::Dopri5;
 
@@ -604,13 +504,13 @@ mod tests {
     }
 
     fn fixed_step_error(n: usize) -> f64 {
-        let mut s = Rodas4::new(2, Tolerance::uniform(1.0), (1, 1));
-        let (mut t, mut y) = (0.0, vec![0.0, 1.0]);
+        let mut s = Rodas4Method::new(2, Tolerance::uniform(1.0), (1, 1));
+        let (mut t, mut y, mut stats) = (0.0, vec![0.0, 1.0], Stats::default());
         let h = 1.0 / n as f64;
         for _ in 0..n {
             Manufactured.rhs(t, &y, &mut s.f0);
-            s.prepare(&Manufactured, t, &y);
-            s.try_step(&Manufactured, t, &y, h);
+            s.prepare(&Manufactured, t, &y, &mut stats);
+            s.step(&Manufactured, t, &y, h);
             y.copy_from_slice(&s.stage);
             t += h;
         }
@@ -691,10 +591,11 @@ mod tests {
         let (n, sys) = (23, Chain { kappa: 1e3 });
         let y: Vec<f64> = (0..n).map(|i| (0.3 * i as f64).cos()).collect();
         // A solver band wider than the system's, as a caller may pass.
-        let mut s = Rodas4::new(n, Tolerance::uniform(1e-6), (2, 1));
+        let mut s = Rodas4Method::new(n, Tolerance::uniform(1e-6), (2, 1));
+        let mut stats = Stats::default();
         sys.rhs(0.5, &y, &mut s.f0);
-        s.numerical_jacobian(&sys, 0.5, &y);
-        assert_eq!(s.stats().rhs_evals, 4, "kl + ku + 1 grouped evaluations");
+        s.numerical_jacobian(&sys, 0.5, &y, &mut stats);
+        assert_eq!(stats.rhs_evals, 4, "kl + ku + 1 grouped evaluations");
         for (i, yi) in y.iter().enumerate() {
             for j in 0..n {
                 let exact = match i.abs_diff(j) {
@@ -726,12 +627,12 @@ mod tests {
     fn dense_output_has_local_order_four() {
         // Order-3 interpolant: its error at θ = 1/2 is O(h⁴).
         let midpoint_error = |h: f64| {
-            let mut s = Rodas4::new(2, Tolerance::uniform(1.0), (1, 1));
+            let mut s = Rodas4Method::new(2, Tolerance::uniform(1.0), (1, 1));
             let y = [0.0, 1.0];
             Manufactured.rhs(0.0, &y, &mut s.f0);
-            s.prepare(&Manufactured, 0.0, &y);
-            s.try_step(&Manufactured, 0.0, &y, h);
-            s.dense(&y, 0.5);
+            s.prepare(&Manufactured, 0.0, &y, &mut Stats::default());
+            s.step(&Manufactured, 0.0, &y, h);
+            s.interpolate(&y, 0.5);
             (s.work[0] - (0.5 * h).sin()).abs() + (s.work[1] - (0.5 * h).cos()).abs()
         };
         let order = (midpoint_error(0.1) / midpoint_error(0.05)).log2();
@@ -792,7 +693,7 @@ mod tests {
             let mut s = Rodas4::new(n, Tolerance::uniform(1e-6), (3, 2));
             let (mut t, mut y) = (0.0, vec![0.0; n]);
             s.integrate(&Springs { second }, &mut t, &mut y, 1.0, 100_000).unwrap();
-            (y, s.stats(), s.second.as_ref().map(|r| r.bandwidth()))
+            (y, s.stats(), s.method.second.as_ref().map(|r| r.bandwidth()))
         };
         let ((reduced, st_r, band), (full, st_f, none)) = (run(true), run(false));
         assert_eq!((band, none), (Some((1, 1)), None), "the pairs' chain is tridiagonal");

@@ -1,0 +1,242 @@
+//! The step loop of every one-step method: the exact stop at `t_end` (the
+//! last step stretched rather than leaving a sliver), the stop at the first
+//! switch, located on the method's dense output ([`super::events`]), the
+//! rejection rule, the step-too-small and step-budget tests and the first
+//! step size. A method supplies its step, error estimate, dense output and
+//! step-size controller through [`Method`]; [`Stepper`] holds what the loop
+//! itself remembers.
+
+use super::events::{first_change, locate, SWITCH_TOL};
+use super::{OdeSystem, Outcome, SolverError, Stats, Tolerance};
+
+/// Safety factor of the step-size control, shared by the controllers.
+pub(crate) const SAFETY: f64 = 0.9;
+/// Smallest `h_new/h` of a rejection: also the shrink after a non-finite
+/// error estimate, the worst estimate there is.
+pub(crate) const FAC_MIN: f64 = 0.2;
+
+/// What a one-step method provides to the step loop of [`Stepper`].
+pub trait Method: Clone + std::fmt::Debug + PartialEq {
+    /// `1/(q + 1)` for the error estimate of order `q`: the exponent of the
+    /// first step size ([`initial_step`]).
+    const ERROR_EXPONENT: f64;
+    /// The exponent of `err` in the rejection rule `h_new = h ·
+    /// max(SAFETY · err^−e, FAC_MIN)` (the controller's own on acceptance).
+    const REJECT_EXPONENT: f64;
+    /// Number of values of [`Self::memory`].
+    const MEMORY_LEN: usize;
+
+    /// The error tolerances.
+    fn tolerance(&self) -> Tolerance;
+
+    /// Starts a sequence of steps at `(t, y)`, the right-hand side possibly
+    /// changed since the last call: evaluates `f(t, y)` (and checks the
+    /// system against the method). `false` when `f` is not finite there.
+    fn begin<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64], stats: &mut Stats) -> bool;
+
+    /// `f(t, y)` from [`Self::begin`] and two scratch vectors of the state's length.
+    fn slope_and_scratch(&mut self) -> (&[f64], &mut [f64], &mut [f64]);
+
+    /// One step of size `h` from `(t, y)`: leaves the result for
+    /// [`Self::end`] and returns the scaled RMS error estimate (infinite when
+    /// not finite).
+    fn try_step(&mut self, sys: &impl OdeSystem, t: f64, y: &[f64], h: f64, n: &mut Stats) -> f64;
+
+    /// The step size after an accepted step of size `h` with error `err`
+    /// (the method's controller; updates its memory).
+    fn propose(&mut self, h: f64, err: f64) -> f64;
+
+    /// The end state of the last step.
+    fn end(&self) -> &[f64];
+
+    /// The state at `t + θh` within the last step (from `y`, of size `h`).
+    fn dense(&mut self, y: &[f64], h: f64, theta: f64) -> &[f64];
+
+    /// After an accepted step kept whole, `y` now its end state at `t`:
+    /// prepares the next step. `false` when `f` is not finite there.
+    fn advance<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64], stats: &mut Stats) -> bool;
+
+    /// The controller's memory beyond the proposed step size, for an FMU state.
+    fn memory(&self) -> Vec<f64>;
+
+    /// Restores [`Self::memory`].
+    fn set_memory(&mut self, memory: &[f64]);
+
+    /// Forgets the controller's memory.
+    fn restart(&mut self);
+}
+
+/// A one-step method with the step loop's memory: the proposed step size,
+/// the work counters and the switching-function buffers.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Stepper<M> {
+    pub(crate) method: M,
+    /// Proposed next step size; 0 until the first step is chosen.
+    h: f64,
+    stats: Stats,
+    /// Switching functions at the start and the end of the step, and scratch.
+    g: [Vec<f64>; 3],
+}
+
+impl<M: Method> Stepper<M> {
+    /// Number of values of [`Self::memory`].
+    pub const MEMORY_LEN: usize = 1 + M::MEMORY_LEN;
+
+    pub(crate) fn with(method: M) -> Self {
+        Self { method, h: 0.0, stats: Stats::default(), g: Default::default() }
+    }
+
+    /// The step-size memory that, with the state, determines the next steps
+    /// (the proposed step, then the method's controller memory): what an
+    /// FMU state must keep.
+    pub fn memory(&self) -> Vec<f64> {
+        let mut m = vec![self.h];
+        m.extend(self.method.memory());
+        m
+    }
+
+    /// Restores [`Self::memory`] (of length [`Self::MEMORY_LEN`]) and the counters.
+    pub fn set_memory(&mut self, memory: &[f64], stats: Stats) {
+        self.h = memory[0];
+        self.method.set_memory(&memory[1..]);
+        self.stats = stats;
+    }
+
+    /// Work counters since construction.
+    pub fn stats(&self) -> Stats {
+        self.stats
+    }
+
+    /// Forgets the step-size history (after a discontinuous change of the
+    /// state or the right-hand side).
+    pub fn restart(&mut self) {
+        self.h = 0.0;
+        self.method.restart();
+    }
+
+    /// Advances `y` from `*t` to exactly `t_end`, taking at most `max_steps`
+    /// attempted steps, or stops just past the first sign change of a
+    /// switching function ([`Outcome::Switched`]). On error `*t` and `y` hold
+    /// the last accepted step.
+    pub fn integrate<S: OdeSystem>(
+        &mut self,
+        sys: &S,
+        t: &mut f64,
+        y: &mut [f64],
+        t_end: f64,
+        max_steps: u64,
+    ) -> Result<Outcome, SolverError> {
+        if t_end <= *t {
+            return Ok(Outcome::Reached);
+        }
+        let method = &mut self.method;
+        if !method.begin(sys, *t, y, &mut self.stats) {
+            return Err(SolverError::NonFinite { t: *t });
+        }
+        let switches = sys.switch_count();
+        if self.g[0].len() != switches {
+            self.g = std::array::from_fn(|_| vec![0.0; switches]); // once per system
+        }
+        sys.switches(*t, y, &mut self.g[0]);
+        if self.h == 0.0 {
+            // Not bounded by t_end − t: the last step is cut to fit anyway,
+            // and a tiny first interval must not leave a tiny proposal.
+            self.h = initial_step(method, sys, *t, y, &mut self.stats);
+        }
+        let mut attempts = 0;
+        let mut last_rejected = false;
+        loop {
+            attempts += 1;
+            if attempts > max_steps {
+                return Err(SolverError::TooManySteps { t: *t, steps: max_steps });
+            }
+            let remaining = t_end - *t;
+            // Stretch the last step slightly rather than leave a sliver.
+            let last = 1.01 * self.h >= remaining;
+            let h = if last { remaining } else { self.h };
+            let err = method.try_step(sys, *t, y, h, &mut self.stats);
+            if err <= 1.0 {
+                self.stats.accepted += 1;
+                let mut h_new = method.propose(h, err);
+                if last_rejected {
+                    h_new = h_new.min(h);
+                }
+                // A step shortened to hit t_end says little about the step
+                // the solution allows: keep the earlier proposal if larger.
+                self.h = if last && h < self.h && h_new >= h { self.h.max(h_new) } else { h_new };
+                last_rejected = false;
+                let t_new = if last { t_end } else { *t + h };
+                sys.switches(t_new, method.end(), &mut self.g[1]);
+                if first_change(&self.g[0], &self.g[1]).is_some() {
+                    // The step integrated the old branches throughout: keep
+                    // it up to the switch, from the dense output.
+                    let [g0, g1, mut scratch] = std::mem::take(&mut self.g);
+                    let theta = locate(&g0, &g1, SWITCH_TOL, &mut scratch, |theta, g| {
+                        sys.switches(*t + theta * h, method.dense(y, h, theta), g);
+                    });
+                    self.g = [g0, g1, scratch];
+                    y.copy_from_slice(method.dense(y, h, theta));
+                    *t = if theta == 1.0 { t_new } else { *t + theta * h };
+                    return Ok(Outcome::Switched);
+                }
+                *t = t_new;
+                y.copy_from_slice(method.end());
+                self.g.swap(0, 1);
+                if last {
+                    return Ok(Outcome::Reached);
+                }
+                if !method.advance(sys, *t, y, &mut self.stats) {
+                    return Err(SolverError::NonFinite { t: *t });
+                }
+            } else {
+                self.stats.rejected += 1;
+                let shrink = if err.is_finite() {
+                    (err.powf(M::REJECT_EXPONENT) / SAFETY).min(1.0 / FAC_MIN)
+                } else {
+                    1.0 / FAC_MIN
+                };
+                self.h = h / shrink;
+                last_rejected = true;
+            }
+            if self.h <= 16.0 * f64::EPSILON * t.abs().max(1.0) {
+                return Err(SolverError::StepTooSmall { t: *t, h: self.h });
+            }
+        }
+    }
+}
+
+/// A first step size (Hairer et al. I, II.4) after [`Method::begin`]: an
+/// explicit Euler probe of a size derived from `|y|` and `|f|`, then the
+/// step whose error term of the method's order would match the tolerance.
+fn initial_step<M: Method, S: OdeSystem>(
+    method: &mut M,
+    sys: &S,
+    t: f64,
+    y: &[f64],
+    stats: &mut Stats,
+) -> f64 {
+    let tol = method.tolerance();
+    let norm = |v: &[f64], y: &[f64]| {
+        let s: f64 =
+            v.iter().zip(y).map(|(v, y)| (v / (tol.atol + tol.rtol * y.abs())).powi(2)).sum();
+        (s / v.len().max(1) as f64).sqrt()
+    };
+    let (f0, probe, f1) = method.slope_and_scratch();
+    let (d0, d1) = (norm(y, y), norm(f0, y));
+    let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
+    for (i, p) in probe.iter_mut().enumerate() {
+        *p = y[i] + h0 * f0[i];
+    }
+    sys.rhs(t + h0, probe, f1);
+    stats.rhs_evals += 1;
+    for (i, p) in probe.iter_mut().enumerate() {
+        *p = f1[i] - f0[i];
+    }
+    let d2 = norm(probe, y) / h0;
+    let h1 = if d1.max(d2) <= 1e-15 {
+        (h0 * 1e-3).max(1e-6)
+    } else {
+        (0.01 / d1.max(d2)).powf(M::ERROR_EXPONENT)
+    };
+    (100.0 * h0).min(h1)
+}
