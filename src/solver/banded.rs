@@ -134,18 +134,6 @@ impl Banded {
         }
     }
 
-    /// `out = A x` (before factorisation).
-    pub fn mul_vec(&self, x: &[f64], out: &mut [f64]) {
-        out.fill(0.0);
-        for (j, &xj) in x.iter().enumerate().take(self.n) {
-            let lo = j.saturating_sub(self.ku);
-            let hi = (j + self.kl).min(self.n - 1);
-            for (i, o) in out.iter_mut().enumerate().take(hi + 1).skip(lo) {
-                *o += self.data[self.index(i, j)] * xj;
-            }
-        }
-    }
-
     /// Factorises `P A = L U` in place (LAPACK `dgbtf2`). On a zero pivot the
     /// contents are unusable and the error names the column.
     pub fn lu_factor(&mut self) -> Result<(), Singular> {
@@ -516,9 +504,8 @@ mod tests {
             assert!((x - e).abs() < 1e-10 * scale, "n {n} ({kl}, {ku}) d {dominance}: x[{i}]");
         }
         // The residual of the original matrix is small too.
-        let mut r = vec![0.0; n];
-        a.mul_vec(&x, &mut r);
-        for (ri, bi) in r.iter().zip(&b) {
+        for (i, bi) in b.iter().enumerate() {
+            let ri: f64 = (0..n).map(|j| a.get(i, j) * x[j]).sum();
             assert!((ri - bi).abs() < 1e-10 * scale * (kl + ku + 1) as f64);
         }
     }

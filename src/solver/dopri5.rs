@@ -229,8 +229,8 @@ impl Dopri5Method {
 
 #[cfg(test)]
 mod tests {
-    use super::super::test_systems::{Blowup, Fall, Oscillator};
-    use super::super::{Outcome, SolverError};
+    use super::super::test_systems::Oscillator;
+    use super::super::Outcome;
     use super::*;
 
     fn error_of_fixed_steps(n: usize) -> f64 {
@@ -272,21 +272,6 @@ mod tests {
     }
 
     #[test]
-    fn communication_points_do_not_change_the_result_beyond_tolerance() {
-        let tol = 1e-8;
-        let run = |stops: usize| {
-            let mut s = Dopri5::new(2, Tolerance::uniform(tol));
-            let (mut t, mut y) = (0.0, vec![1.0, 0.0]);
-            for i in 1..=stops {
-                s.integrate(&Oscillator, &mut t, &mut y, 5.0 * i as f64 / stops as f64, 1 << 20)
-                    .unwrap();
-            }
-            y[0]
-        };
-        assert!((run(1) - run(1000)).abs() < 20.0 * tol);
-    }
-
-    #[test]
     fn dense_output_has_local_order_five() {
         let midpoint_error = |h: f64| {
             let mut s = Dopri5Method::new(2, Tolerance::uniform(1.0));
@@ -298,32 +283,5 @@ mod tests {
         };
         let order = (midpoint_error(0.2) / midpoint_error(0.1)).log2();
         assert!((order - 5.0).abs() < 0.3, "local order {order}");
-    }
-
-    #[test]
-    fn stops_just_past_a_switch_with_the_exact_state() {
-        let mut s = Dopri5::new(2, Tolerance::uniform(1e-6));
-        let (mut t, mut y) = (0.0, vec![1.0, 0.0]);
-        let r = s.integrate(&Fall { on: true }, &mut t, &mut y, 3.0, 10_000);
-        assert_eq!(r, Ok(Outcome::Switched));
-        // x = 1 − t²/2 reaches 0 at √2; the branch is polynomial, so the
-        // dense output is exact and only the location tolerance remains.
-        assert!(t >= 2f64.sqrt() && t - 2f64.sqrt() < 1e-9, "t = {t}");
-        assert!(y[0] <= 0.0 && y[0] > -1e-9 && (y[1] + t).abs() < 1e-9);
-        let r = s.integrate(&Fall { on: false }, &mut t, &mut y, 3.0, 10_000);
-        assert_eq!((r, t), (Ok(Outcome::Reached), 3.0));
-        assert!((y[0] + (3.0 - 2f64.sqrt()) * 2f64.sqrt()).abs() < 1e-8, "x(3) = {}", y[0]);
-    }
-
-    #[test]
-    fn diverging_system_fails_with_last_good_state() {
-        let mut s = Dopri5::new(1, Tolerance::uniform(1e-6));
-        let (mut t, mut y) = (0.0, vec![1.0]);
-        let r = s.integrate(&Blowup, &mut t, &mut y, 2.0, 100_000);
-        assert!(r.is_err(), "{r:?}");
-        // The solver gives up at the singularity (t = 1 up to the step it could
-        // still resolve) and leaves the last accepted, finite state.
-        assert!(matches!(r, Err(SolverError::StepTooSmall { .. })), "{r:?}");
-        assert!((t - 1.0).abs() < 1e-3 && y[0].is_finite() && y[0] > 1e6, "t = {t}, y = {}", y[0]);
     }
 }

@@ -105,16 +105,6 @@ impl Rodas4 {
     pub fn new(dim: usize, tol: Tolerance, bandwidth: (usize, usize)) -> Self {
         Stepper::with(Rodas4Method::new(dim, tol, bandwidth))
     }
-
-    /// Jacobian evaluations (analytic or numerical) since construction.
-    pub fn jacobians(&self) -> u64 {
-        self.method.jacobians
-    }
-
-    /// LU factorisations since construction.
-    pub fn factorisations(&self) -> u64 {
-        self.method.factorisations
-    }
 }
 
 /// The method's part: tolerances, Gustafsson's controller memory, Jacobian,
@@ -126,8 +116,6 @@ pub struct Rodas4Method {
     /// (`h_acc = 0`: none yet).
     h_acc: f64,
     err_acc: f64,
-    jacobians: u64,
-    factorisations: u64,
     jac: Banded,
     lu: Banded,
     k: [Vec<f64>; 6],
@@ -246,8 +234,6 @@ impl Rodas4Method {
             tol,
             h_acc: 0.0,
             err_acc: 1e-2,
-            jacobians: 0,
-            factorisations: 0,
             jac: Banded::new(dim, kl, ku),
             // The LU's U needs kl + ku superdiagonals: Banded reserves them.
             lu: Banded::new(dim, kl, ku),
@@ -266,7 +252,6 @@ impl Rodas4Method {
     /// With `f0 = f(t, y)`: the Jacobian and `∂f/∂t` at `(t, y)`, from the
     /// system if it provides them, else by finite differences.
     fn prepare<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64], stats: &mut Stats) {
-        self.jacobians += 1;
         self.jac.fill_zero();
         if !sys.jacobian(t, y, &mut self.jac) {
             self.numerical_jacobian(sys, t, y, stats);
@@ -321,7 +306,6 @@ impl Rodas4Method {
     /// estimate (infinite when not finite or when `I/(hγ) − J` is singular).
     fn step<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64], h: f64) -> f64 {
         let alpha = 1.0 / (h * GAMMA);
-        self.factorisations += 1;
         let factored = match &mut self.second {
             Some(reduced) => reduced.factor(&self.jac, alpha),
             None => {
@@ -426,8 +410,6 @@ impl Rodas4Method {
 
 #[cfg(test)]
 mod tests {
-    use super::super::test_systems::{Blowup, Fall};
-    use super::super::{Outcome, SolverError};
     use super::*;
     use crate::solver::Dopri5;
 
@@ -540,25 +522,6 @@ mod tests {
     }
 
     #[test]
-    fn communication_points_do_not_change_the_result_beyond_tolerance() {
-        let tol = 1e-8;
-        let run = |stops: usize| {
-            let mut s = Rodas4::new(2, Tolerance::uniform(tol), (1, 1));
-            let (mut t, mut y) = (0.0, vec![0.0, 1.0]);
-            for i in 1..=stops {
-                let t_end = 3.0 * i as f64 / stops as f64;
-                s.integrate(&Manufactured, &mut t, &mut y, t_end, 1 << 20).unwrap();
-                assert_eq!(t, t_end);
-            }
-            (y[0], s.stats())
-        };
-        let ((one, st1), (many, st1000)) = (run(1), run(1000));
-        assert!((one - many).abs() < 20.0 * tol && (one - 3f64.sin()).abs() < 20.0 * tol);
-        // Step-size memory survives the calls: ~1 step per interval, not a restart each.
-        assert!(st1000.accepted < 1000 + 2 * st1.accepted, "{st1:?} {st1000:?}");
-    }
-
-    #[test]
     fn stiff_robertson_takes_far_fewer_steps_than_dopri5() {
         let tol = Tolerance { rtol: 1e-6, atol: 1e-10 };
         let y0 = [1.0, 0.0, 0.0];
@@ -639,21 +602,6 @@ mod tests {
         assert!((order - 4.0).abs() < 0.3, "local order {order}");
     }
 
-    #[test]
-    fn stops_just_past_a_switch_with_the_exact_state() {
-        let mut s = Rodas4::new(2, Tolerance::uniform(1e-6), (1, 1));
-        let (mut t, mut y) = (0.0, vec![1.0, 0.0]);
-        let r = s.integrate(&Fall { on: true }, &mut t, &mut y, 3.0, 10_000);
-        assert_eq!(r, Ok(Outcome::Switched));
-        // x = 1 − t²/2 reaches 0 at √2; the dense output reproduces
-        // quadratics, so only the location tolerance remains.
-        assert!(t >= 2f64.sqrt() && t - 2f64.sqrt() < 1e-9, "t = {t}");
-        assert!(y[0] <= 0.0 && y[0] > -1e-9 && (y[1] + t).abs() < 1e-9, "{y:?}");
-        let r = s.integrate(&Fall { on: false }, &mut t, &mut y, 3.0, 10_000);
-        assert_eq!((r, t), (Ok(Outcome::Reached), 3.0));
-        assert!((y[0] + (3.0 - 2f64.sqrt()) * 2f64.sqrt()).abs() < 1e-8, "x(3) = {}", y[0]);
-    }
-
     /// A stiff damped spring chain `ẍ_i = κ Δx_i + c Δẋ_i − x_i³ + sin(t + i)`
     /// as `[x_0, v_0, x_1, v_1, ..]`, declaring its second-order structure
     /// when `second`.
@@ -700,49 +648,5 @@ mod tests {
         let diff = reduced.iter().zip(&full).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
         assert!(diff < 1e-9, "{diff:e}");
         assert_eq!(st_r.accepted, st_f.accepted);
-    }
-
-    #[test]
-    fn diverging_system_fails_with_last_good_state() {
-        let mut s = Rodas4::new(1, Tolerance::uniform(1e-6), (0, 0));
-        let (mut t, mut y) = (0.0, vec![1.0]);
-        let r = s.integrate(&Blowup, &mut t, &mut y, 2.0, 100_000);
-        assert!(matches!(r, Err(SolverError::StepTooSmall { .. })), "{r:?}");
-        assert!((t - 1.0).abs() < 1e-3 && y[0].is_finite() && y[0] > 1e6, "t = {t}, y = {}", y[0]);
-        // A bounded attempt count reports TooManySteps at a state it reached.
-        let mut s = Rodas4::new(1, Tolerance::uniform(1e-6), (0, 0));
-        let (mut t, mut y) = (0.0, vec![1.0]);
-        let r = s.integrate(&Blowup, &mut t, &mut y, 2.0, 20);
-        assert!(matches!(r, Err(SolverError::TooManySteps { .. })), "{r:?}");
-        assert!(t > 0.0 && t < 1.0 && (y[0] - 1.0 / (1.0 - t)).abs() < 1e-4 * y[0], "{t} {y:?}");
-    }
-
-    #[test]
-    fn non_finite_start_is_reported() {
-        struct Nan;
-        impl OdeSystem for Nan {
-            fn rhs(&self, _t: f64, _y: &[f64], dy: &mut [f64]) {
-                dy[0] = f64::NAN;
-            }
-        }
-        let mut s = Rodas4::new(1, Tolerance::uniform(1e-6), (0, 0));
-        let (mut t, mut y) = (0.5, vec![1.0]);
-        assert_eq!(
-            s.integrate(&Nan, &mut t, &mut y, 1.0, 10),
-            Err(SolverError::NonFinite { t: 0.5 })
-        );
-        assert_eq!((t, y[0]), (0.5, 1.0));
-    }
-
-    #[test]
-    fn clone_restores_the_integration_exactly() {
-        let mut s = Rodas4::new(2, Tolerance::uniform(1e-6), (1, 1));
-        let (mut t, mut y) = (0.0, vec![0.0, 1.0]);
-        s.integrate(&Manufactured, &mut t, &mut y, 1.0, 1000).unwrap();
-        let (snap, ts, ys) = (s.clone(), t, y.clone());
-        s.integrate(&Manufactured, &mut t, &mut y, 2.0, 1000).unwrap();
-        let (mut s2, mut t2, mut y2) = (snap, ts, ys);
-        s2.integrate(&Manufactured, &mut t2, &mut y2, 2.0, 1000).unwrap();
-        assert_eq!((s, t, y), (s2, t2, y2));
     }
 }

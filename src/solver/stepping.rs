@@ -240,3 +240,119 @@ fn initial_step<M: Method, S: OdeSystem>(
     };
     (100.0 * h0).min(h1)
 }
+
+#[cfg(test)]
+mod tests {
+    //! The loop's contract, checked with both methods.
+    use super::super::test_systems::{Blowup, Fall, Oscillator};
+    use super::super::{Dopri5, Rodas4};
+    use super::*;
+
+    /// Runs `check` with a fresh DOPRI5 and a fresh Rodas4 for `dim` states at `tol`.
+    macro_rules! with_both {
+        ($dim:expr, $tol:expr, |$s:ident| $body:block) => {{
+            let tol = Tolerance::uniform($tol);
+            {
+                #[allow(unused_mut)]
+                let mut $s = Dopri5::new($dim, tol);
+                $body
+            }
+            {
+                #[allow(unused_mut)]
+                let mut $s = Rodas4::new($dim, tol, ($dim - 1, $dim - 1));
+                $body
+            }
+        }};
+    }
+
+    #[test]
+    fn stops_just_past_a_switch_with_the_exact_state() {
+        with_both!(2, 1e-6, |s| {
+            let (mut t, mut y) = (0.0, vec![1.0, 0.0]);
+            let r = s.integrate(&Fall { on: true }, &mut t, &mut y, 3.0, 10_000);
+            assert_eq!(r, Ok(Outcome::Switched));
+            // x = 1 − t²/2 reaches 0 at √2; both dense outputs reproduce
+            // quadratics, so only the location tolerance remains.
+            assert!(t >= 2f64.sqrt() && t - 2f64.sqrt() < 1e-9, "t = {t}");
+            assert!(y[0] <= 0.0 && y[0] > -1e-9 && (y[1] + t).abs() < 1e-9, "{y:?}");
+            let r = s.integrate(&Fall { on: false }, &mut t, &mut y, 3.0, 10_000);
+            assert_eq!((r, t), (Ok(Outcome::Reached), 3.0));
+            assert!((y[0] + (3.0 - 2f64.sqrt()) * 2f64.sqrt()).abs() < 1e-8, "x(3) = {}", y[0]);
+        });
+    }
+
+    #[test]
+    fn communication_points_do_not_change_the_result_beyond_tolerance() {
+        let tol = 1e-8;
+        with_both!(2, tol, |s| {
+            let run = |stops: usize| {
+                let (mut s, mut t, mut y) = (s.clone(), 0.0, vec![1.0, 0.0]);
+                for i in 1..=stops {
+                    let t_end = 5.0 * i as f64 / stops as f64;
+                    s.integrate(&Oscillator, &mut t, &mut y, t_end, 1 << 20).unwrap();
+                    assert_eq!(t, t_end, "stops exactly at t_end");
+                }
+                (y[0], s.stats())
+            };
+            let ((one, st1), (many, st1000)) = (run(1), run(1000));
+            assert!((one - many).abs() < 20.0 * tol && (one - 5f64.cos()).abs() < 20.0 * tol);
+            // The step-size memory survives the calls: about one step per
+            // interval beyond the free run, not a restart each.
+            assert!(st1000.accepted < 1000 + 2 * st1.accepted, "{st1:?} {st1000:?}");
+        });
+    }
+
+    #[test]
+    fn diverging_system_fails_with_last_good_state() {
+        with_both!(1, 1e-6, |s| {
+            let fresh = s.clone();
+            let (mut t, mut y) = (0.0, vec![1.0]);
+            let r = s.integrate(&Blowup, &mut t, &mut y, 2.0, 100_000);
+            // It gives up at the singularity (t = 1 up to the step it could
+            // still resolve) and leaves the last accepted, finite state.
+            assert!(matches!(r, Err(SolverError::StepTooSmall { .. })), "{r:?}");
+            assert!((t - 1.0).abs() < 1e-3 && y[0].is_finite() && y[0] > 1e6, "t = {t}, {y:?}");
+            // A bounded attempt count reports TooManySteps at a state it reached.
+            let (mut s, mut t, mut y) = (fresh, 0.0, vec![1.0]);
+            let r = s.integrate(&Blowup, &mut t, &mut y, 2.0, 20);
+            assert!(matches!(r, Err(SolverError::TooManySteps { .. })), "{r:?}");
+            assert!(
+                t > 0.0 && t < 1.0 && (y[0] - 1.0 / (1.0 - t)).abs() < 1e-4 * y[0],
+                "{t} {y:?}"
+            );
+        });
+    }
+
+    #[test]
+    fn non_finite_start_is_reported_and_nothing_moves() {
+        struct Nan;
+        impl OdeSystem for Nan {
+            fn rhs(&self, _t: f64, _y: &[f64], dy: &mut [f64]) {
+                dy[0] = f64::NAN;
+            }
+        }
+        with_both!(1, 1e-6, |s| {
+            let (mut t, mut y) = (0.5, vec![1.0]);
+            let r = s.integrate(&Nan, &mut t, &mut y, 1.0, 10);
+            assert_eq!((r, t, y[0]), (Err(SolverError::NonFinite { t: 0.5 }), 0.5, 1.0));
+        });
+    }
+
+    #[test]
+    fn clone_and_memory_restore_the_integration_exactly() {
+        with_both!(2, 1e-6, |s| {
+            let (mut t, mut y) = (0.0, vec![1.0, 0.0]);
+            s.integrate(&Oscillator, &mut t, &mut y, 1.0, 1000).unwrap();
+            let (mut copy, mut restored) = (s.clone(), s.clone());
+            restored.restart();
+            restored.set_memory(&s.memory(), s.stats());
+            assert_eq!(s.memory().len(), copy.memory().len());
+            let (mut t1, mut y1, mut t2, mut y2) = (t, y.clone(), t, y.clone());
+            s.integrate(&Oscillator, &mut t, &mut y, 2.0, 1000).unwrap();
+            copy.integrate(&Oscillator, &mut t1, &mut y1, 2.0, 1000).unwrap();
+            restored.integrate(&Oscillator, &mut t2, &mut y2, 2.0, 1000).unwrap();
+            assert_eq!((t, &y, s.stats()), (t1, &y1, copy.stats()));
+            assert_eq!((t, &y, s.stats()), (t2, &y2, restored.stats()));
+        });
+    }
+}
