@@ -42,11 +42,6 @@ impl Banded {
         Self { n, kl, ku, ld, data: vec![0.0; n * ld], pivots: vec![0; n], inv_diag: vec![0.0; n] }
     }
 
-    /// Dimension `n`.
-    pub fn dim(&self) -> usize {
-        self.n
-    }
-
     /// `(kl, ku)`, the band of the matrix before factorisation.
     pub fn bandwidth(&self) -> (usize, usize) {
         (self.kl, self.ku)
@@ -193,10 +188,8 @@ impl Banded {
             let (_, tail) = a.split_at_mut(col + 1);
             let (mult, tail) = tail.split_at_mut(km);
             mult.iter_mut().for_each(|m| *m *= inv);
-            // tail[0] is element (j + km + 1, j) or beyond: offsets relative
-            // to col + 1 + km.
-            // Column c's rows j..=j+km start at c·(ld − 1) + kv + j: one chunk
-            // of ld − 1 entries per column from column j + 1 on.
+            // Column c's rows j..=j+km start at c·(ld − 1) + kv + j (`tail`
+            // at col + 1 + km): one chunk of ld − 1 entries per column after j.
             let first = (j + 1) * (ld - 1) + kv + j - (col + 1 + km);
             let columns = tail[first..].chunks_mut(ld - 1).take(ju - j);
             if full {
@@ -466,7 +459,7 @@ mod tests {
 
     /// Dense Gaussian elimination with partial pivoting (row-major).
     fn dense_solve(a: &Banded, b: &[f64]) -> Vec<f64> {
-        let n = a.dim();
+        let n = a.n;
         let mut m: Vec<Vec<f64>> = (0..n).map(|i| (0..n).map(|j| a.get(i, j)).collect()).collect();
         let mut x = b.to_vec();
         for k in 0..n {
@@ -608,7 +601,7 @@ mod tests {
         let interleaved: Vec<_> = (0..15).map(|a| (2 * a, 2 * a + 1)).collect();
         for (pairs, kl, ku) in [(chain, 7, 5), (interleaved, 3, 3)] {
             let jac = second_order_jacobian(&mut rng, &pairs, kl, ku);
-            let n = jac.dim();
+            let n = jac.n;
             let (pos, vel) = pairs.iter().copied().unzip();
             let mut so = SecondOrder::new(pos, vel, &jac);
             for alpha in [1e-2, 1.0, 4e4] {

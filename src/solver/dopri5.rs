@@ -6,10 +6,6 @@
 //! & Wanner, *Solving Ordinary Differential Equations I*, sec. II.4 (the
 //! DOPRI5 code). The fifth-order solution is propagated (local
 //! extrapolation); the embedded fourth-order one estimates the error.
-//!
-//! Non-smooth right-hand sides (fibres switching between slack and taut) are
-//! handled by the error control: a step across a switch has a large error
-//! estimate and is retried with a smaller step.
 
 use super::stepping::{Method, Stepper, FAC_MIN, SAFETY};
 use super::{OdeSystem, Stats, Tolerance};
@@ -91,12 +87,10 @@ impl Method for Dopri5Method {
         self.tol
     }
 
-    fn begin<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64], stats: &mut Stats) -> bool {
+    fn begin<S: OdeSystem>(&mut self, _: &S) -> &mut [f64] {
         // The right-hand side may have changed since the last call (inputs,
-        // parameters, branches): evaluate k1 afresh instead of reusing the FSAL stage.
-        sys.rhs(t, y, &mut self.k[0]);
-        stats.rhs_evals += 1;
-        self.k[0].iter().all(|v| v.is_finite())
+        // parameters, branches): k1 afresh, not the FSAL stage.
+        &mut self.k[0]
     }
 
     fn slope_and_scratch(&mut self) -> (&[f64], &mut [f64], &mut [f64]) {
@@ -104,9 +98,50 @@ impl Method for Dopri5Method {
         (k1, &mut self.stage, k2)
     }
 
-    fn try_step(&mut self, sys: &impl OdeSystem, t: f64, y: &[f64], h: f64, n: &mut Stats) -> f64 {
-        n.rhs_evals += 6;
-        self.step(sys, t, y, h)
+    /// With `k[0] = f(t, y)`: leaves the fifth-order result in `y_new` and
+    /// `f(t + h, y_new)` in `k[6]`; the estimate is not finite when a stage is not.
+    fn try_step(&mut self, sys: &impl OdeSystem, t: f64, y: &[f64], h: f64, st: &mut Stats) -> f64 {
+        st.rhs_evals += 6;
+        let n = y.len();
+        let [k1, k2, k3, k4, k5, k6, k7] = self.k.each_mut().map(|k| &mut k[..n]);
+        let (s, y_new) = (&mut self.stage[..n], &mut self.y_new[..n]);
+        // Explicit loops over equal-length slices: bounds checks vanish and
+        // the stage sums vectorise.
+        for i in 0..n {
+            s[i] = y[i] + h * A21 * k1[i];
+        }
+        sys.rhs(t + C2 * h, s, k2);
+        for i in 0..n {
+            s[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
+        }
+        sys.rhs(t + C3 * h, s, k3);
+        for i in 0..n {
+            s[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
+        }
+        sys.rhs(t + C4 * h, s, k4);
+        for i in 0..n {
+            s[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
+        }
+        sys.rhs(t + C5 * h, s, k5);
+        for i in 0..n {
+            s[i] = y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
+        }
+        sys.rhs(t + h, s, k6);
+        for i in 0..n {
+            y_new[i] =
+                y[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
+        }
+        sys.rhs(t + h, y_new, k7);
+        let mut sum = 0.0;
+        for i in 0..n {
+            let e =
+                h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+            let scale = self.tol.atol + self.tol.rtol * y[i].abs().max(y_new[i].abs());
+            sum += (e / scale) * (e / scale);
+        }
+        // A non-finite stage reaches `sum` through the error weights (E7 ≠ 0
+        // covers k7, whose values the next step reuses).
+        (sum / n as f64).sqrt()
     }
 
     fn propose(&mut self, h: f64, err: f64) -> f64 {
@@ -125,11 +160,11 @@ impl Method for Dopri5Method {
         &self.stage
     }
 
-    fn advance<S: OdeSystem>(&mut self, _: &S, _: f64, _: &[f64], _: &mut Stats) -> bool {
+    fn advance(&mut self) -> Option<&mut [f64]> {
         // FSAL: f at the end of the step is the next step's k1 (its
         // finiteness entered the error estimate through E7).
         self.k.swap(0, 6);
-        true
+        None
     }
 
     fn memory(&self) -> Vec<f64> {
@@ -174,63 +209,11 @@ impl Dopri5Method {
             out[i] = y[i] + theta * (delta + th1 * (b + theta * (c + th1 * d)));
         }
     }
-
-    /// One step of size `h` from `(t, y)` with `k[0] = f(t, y)`. Leaves the
-    /// fifth-order result in `y_new`, `f(t + h, y_new)` in `k[6]`, and returns
-    /// the scaled RMS error estimate (infinite when not finite).
-    fn step<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64], h: f64) -> f64 {
-        let n = y.len();
-        let [k1, k2, k3, k4, k5, k6, k7] = self.k.each_mut().map(|k| &mut k[..n]);
-        let (s, y_new) = (&mut self.stage[..n], &mut self.y_new[..n]);
-        // Explicit loops over equal-length slices: bounds checks vanish and
-        // the stage sums vectorise.
-        for i in 0..n {
-            s[i] = y[i] + h * A21 * k1[i];
-        }
-        sys.rhs(t + C2 * h, s, k2);
-        for i in 0..n {
-            s[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
-        }
-        sys.rhs(t + C3 * h, s, k3);
-        for i in 0..n {
-            s[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
-        }
-        sys.rhs(t + C4 * h, s, k4);
-        for i in 0..n {
-            s[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
-        }
-        sys.rhs(t + C5 * h, s, k5);
-        for i in 0..n {
-            s[i] = y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
-        }
-        sys.rhs(t + h, s, k6);
-        for i in 0..n {
-            y_new[i] =
-                y[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
-        }
-        sys.rhs(t + h, y_new, k7);
-        let mut sum = 0.0;
-        for i in 0..y.len() {
-            let e =
-                h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
-            let scale = self.tol.atol + self.tol.rtol * y[i].abs().max(y_new[i].abs());
-            sum += (e / scale) * (e / scale);
-        }
-        // A non-finite stage reaches `sum` through the error weights (E7 ≠ 0
-        // covers k7, whose values the next step reuses).
-        let err = (sum / n as f64).sqrt();
-        if err.is_finite() {
-            err
-        } else {
-            f64::INFINITY
-        }
-    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::super::test_systems::Oscillator;
-    use super::super::Outcome;
     use super::*;
 
     fn error_of_fixed_steps(n: usize) -> f64 {
@@ -240,7 +223,7 @@ mod tests {
         let h = 1.0 / n as f64;
         for _ in 0..n {
             Oscillator.rhs(t, &y, &mut s.k[0]);
-            s.step(&Oscillator, t, &y, h);
+            s.try_step(&Oscillator, t, &y, h, &mut Stats::default());
             y.copy_from_slice(&s.y_new);
             t += h;
         }
@@ -255,29 +238,12 @@ mod tests {
     }
 
     #[test]
-    fn adaptive_error_follows_tolerance() {
-        for tol in [1e-4, 1e-7, 1e-10] {
-            let mut s = Dopri5::new(2, Tolerance::uniform(tol));
-            let (mut t, mut y) = (0.0, vec![1.0, 0.0]);
-            assert_eq!(
-                s.integrate(&Oscillator, &mut t, &mut y, 10.0, 1_000_000),
-                Ok(Outcome::Reached)
-            );
-            assert_eq!(t, 10.0, "stops exactly at t_end");
-            let err = (y[0] - 10f64.cos()).abs().max((y[1] + 10f64.sin()).abs());
-            // Local error per step <= tol; over ~10 rad the global error stays
-            // within a small multiple of tol.
-            assert!(err < 10.0 * tol, "tol {tol}: error {err}");
-        }
-    }
-
-    #[test]
     fn dense_output_has_local_order_five() {
         let midpoint_error = |h: f64| {
             let mut s = Dopri5Method::new(2, Tolerance::uniform(1.0));
             let y = [1.0, 0.0];
             Oscillator.rhs(0.0, &y, &mut s.k[0]);
-            s.step(&Oscillator, 0.0, &y, h);
+            s.try_step(&Oscillator, 0.0, &y, h, &mut Stats::default());
             s.interpolate(&y, h, 0.5);
             (s.stage[0] - (0.5 * h).cos()).abs() + (s.stage[1] + (0.5 * h).sin()).abs()
         };

@@ -1,17 +1,16 @@
 //! Time integration of the model's ordinary differential equations.
 //!
-//! The solver is a one-step method whose whole memory is a small `Clone`
-//! struct (step-size proposal, controller history, preallocated stage
-//! buffers): stopping exactly at every communication point costs it nothing,
-//! and snapshotting it is a copy. The choice follows the measurements in
-//! prototype study in `docs/solver.md`: for this non-smooth, moderately stiff
-//! model an explicit embedded Runge–Kutta pair beats implicit and multistep
-//! codes by 3–4x at the paper's tolerance.
+//! Two one-step methods, the explicit DOPRI5 ([`dopri5`]) and the linearly
+//! implicit Rodas4 with a banded Jacobian ([`rodas4`]), run on one step loop
+//! ([`stepping`]). Its whole memory is a small `Clone` struct (step-size
+//! proposal, controller history, preallocated buffers): stopping exactly at
+//! every communication point costs it nothing, and snapshotting it is a copy.
+//! Why these two, and when each: `docs/solver.md`.
 //!
 //! The fibre law switches between slack and taut: the right-hand side jumps
 //! (the damping term of eq. 2). Stepping over a jump costs any method its
-//! order, and its error estimate does not see the loss. So the solvers
-//! integrate each branch as a smooth system and stop exactly where a
+//! order, and its error estimate does not see the loss. So the loop
+//! integrates each branch as a smooth system and stops exactly where a
 //! switching function changes sign ([`events`]), located on the dense output.
 
 pub mod banded;

@@ -35,9 +35,6 @@
 //! ([`OdeSystem::velocity_of`]) gets its stage matrices reduced to the
 //! velocities ([`SecondOrder`]): for the fibre chains half the dimension and
 //! a (4, 4) instead of a (7, 12) band, 3.5x cheaper LU, 1.6x cheaper solves.
-//!
-//! Switching functions are handled as by [`super::Dopri5`]: the step that
-//! changes a sign is cut at the root, located on the dense output.
 
 use super::banded::{Banded, SecondOrder};
 use super::stepping::{Method, Stepper, FAC_MIN, SAFETY};
@@ -146,16 +143,12 @@ impl Method for Rodas4Method {
         self.tol
     }
 
-    fn begin<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64], stats: &mut Stats) -> bool {
+    fn begin<S: OdeSystem>(&mut self, sys: &S) -> &mut [f64] {
         if let Some((kl, ku)) = sys.bandwidth() {
             let (skl, sku) = self.jac.bandwidth();
-            let n1 = y.len().saturating_sub(1);
-            assert!(
-                kl.min(n1) <= skl && ku.min(n1) <= sku,
-                "system band {:?} exceeds the solver's {:?}",
-                (kl, ku),
-                (skl, sku)
-            );
+            let n1 = self.f0.len().saturating_sub(1);
+            let fits = kl.min(n1) <= skl && ku.min(n1) <= sku;
+            assert!(fits, "system band {:?} exceeds the solver's {:?}", (kl, ku), (skl, sku));
         }
         if !self.structure_read {
             self.structure_read = true;
@@ -164,22 +157,19 @@ impl Method for Rodas4Method {
         // The right-hand side may have changed since the last call (inputs,
         // parameters, branches): evaluate everything at the start point afresh.
         self.fresh = false;
-        sys.rhs(t, y, &mut self.f0);
-        stats.rhs_evals += 1;
-        self.f0.iter().all(|v| v.is_finite())
+        &mut self.f0
     }
 
     fn slope_and_scratch(&mut self) -> (&[f64], &mut [f64], &mut [f64]) {
         (&self.f0, &mut self.stage, &mut self.work)
     }
 
-    fn try_step(&mut self, sys: &impl OdeSystem, t: f64, y: &[f64], h: f64, n: &mut Stats) -> f64 {
+    fn try_step(&mut self, sys: &impl OdeSystem, t: f64, y: &[f64], h: f64, st: &mut Stats) -> f64 {
         if !self.fresh {
-            self.prepare(sys, t, y, n);
+            self.prepare(sys, t, y, st);
             self.fresh = true;
         }
-        n.rhs_evals += 5;
-        self.step(sys, t, y, h)
+        self.step(sys, t, y, h, st)
     }
 
     fn propose(&mut self, h: f64, err: f64) -> f64 {
@@ -205,11 +195,9 @@ impl Method for Rodas4Method {
         &self.work
     }
 
-    fn advance<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64], stats: &mut Stats) -> bool {
+    fn advance(&mut self) -> Option<&mut [f64]> {
         self.fresh = false;
-        sys.rhs(t, y, &mut self.f0);
-        stats.rhs_evals += 1;
-        self.f0.iter().all(|v| v.is_finite())
+        Some(&mut self.f0)
     }
 
     fn memory(&self) -> Vec<f64> {
@@ -262,10 +250,7 @@ impl Rodas4Method {
         // Forward difference in t (rodas.f): δ = sqrt(u · max(1e-5, |t|)).
         // Its O(δ) error limits the global accuracy to ~1e-11 (measured on
         // the order test problem).
-        let dt = {
-            let d = (f64::EPSILON * t.abs().max(1e-5)).sqrt();
-            (t + d) - t
-        };
+        let dt = (t + (f64::EPSILON * t.abs().max(1e-5)).sqrt()) - t;
         sys.rhs(t + dt, y, &mut self.ft);
         stats.rhs_evals += 1;
         for (ft, f0) in self.ft.iter_mut().zip(&self.f0) {
@@ -303,8 +288,9 @@ impl Rodas4Method {
 
     /// One step of size `h` from `(t, y)` with `f0`, `jac` and `ft` at that
     /// point. Leaves `y_1` in `stage` and returns the scaled RMS error
-    /// estimate (infinite when not finite or when `I/(hγ) − J` is singular).
-    fn step<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64], h: f64) -> f64 {
+    /// estimate (not finite when `y_1` or the estimate is not, or when
+    /// `I/(hγ) − J` is singular).
+    fn step<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64], h: f64, st: &mut Stats) -> f64 {
         let alpha = 1.0 / (h * GAMMA);
         let factored = match &mut self.second {
             Some(reduced) => reduced.factor(&self.jac, alpha),
@@ -316,8 +302,9 @@ impl Rodas4Method {
         if factored.is_err() {
             return f64::INFINITY;
         }
+        st.rhs_evals += 5;
         let n = y.len();
-        let [k1, k2, k3, k4, k5, k6] = &mut self.k;
+        let [k1, k2, k3, k4, k5, k6] = self.k.each_mut().map(|k| &mut k[..n]);
         let (s, w, f0, ft) =
             (&mut self.stage[..n], &mut self.work[..n], &self.f0[..n], &self.ft[..n]);
         let (full, second) = (&self.lu, &mut self.second);
@@ -325,8 +312,6 @@ impl Rodas4Method {
             Some(reduced) => reduced.solve(b),
             None => full.solve(b),
         };
-        let (k1, k2, k3, k4, k5, k6) =
-            (&mut k1[..n], &mut k2[..n], &mut k3[..n], &mut k4[..n], &mut k5[..n], &mut k6[..n]);
         let hi = 1.0 / h;
         // Stage 1.
         for i in 0..n {
@@ -386,7 +371,7 @@ impl Rodas4Method {
             sum += (k6[i] / scale) * (k6[i] / scale);
         }
         let err = (sum / n as f64).sqrt();
-        if err.is_finite() && s.iter().all(|v| v.is_finite()) {
+        if s.iter().all(|v| v.is_finite()) {
             err
         } else {
             f64::INFINITY
@@ -492,7 +477,7 @@ mod tests {
         for _ in 0..n {
             Manufactured.rhs(t, &y, &mut s.f0);
             s.prepare(&Manufactured, t, &y, &mut stats);
-            s.step(&Manufactured, t, &y, h);
+            s.step(&Manufactured, t, &y, h, &mut stats);
             y.copy_from_slice(&s.stage);
             t += h;
         }
@@ -506,18 +491,6 @@ mod tests {
         for n in [40, 80] {
             let order = (fixed_step_error(n) / fixed_step_error(2 * n)).log2();
             assert!((order - 4.0).abs() < 0.3, "h = 1/{n}: observed order {order}");
-        }
-    }
-
-    #[test]
-    fn adaptive_error_follows_tolerance_and_stops_exactly() {
-        for tol in [1e-4, 1e-7, 1e-10] {
-            let mut s = Rodas4::new(2, Tolerance::uniform(tol), (1, 1));
-            let (mut t, mut y) = (0.0, vec![0.0, 1.0]);
-            s.integrate(&Manufactured, &mut t, &mut y, 3.0, 1_000_000).unwrap();
-            assert_eq!(t, 3.0, "stops exactly at t_end");
-            let err = (y[0] - 3f64.sin()).abs().max((y[1] - 3f64.cos()).abs());
-            assert!(err < 10.0 * tol, "tol {tol}: error {err}");
         }
     }
 
@@ -594,7 +567,7 @@ mod tests {
             let y = [0.0, 1.0];
             Manufactured.rhs(0.0, &y, &mut s.f0);
             s.prepare(&Manufactured, 0.0, &y, &mut Stats::default());
-            s.step(&Manufactured, 0.0, &y, h);
+            s.step(&Manufactured, 0.0, &y, h, &mut Stats::default());
             s.interpolate(&y, 0.5);
             (s.work[0] - (0.5 * h).sin()).abs() + (s.work[1] - (0.5 * h).cos()).abs()
         };

@@ -29,18 +29,18 @@ pub trait Method: Clone + std::fmt::Debug + PartialEq {
     /// The error tolerances.
     fn tolerance(&self) -> Tolerance;
 
-    /// Starts a sequence of steps at `(t, y)`, the right-hand side possibly
-    /// changed since the last call: evaluates `f(t, y)` (and checks the
-    /// system against the method). `false` when `f` is not finite there.
-    fn begin<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64], stats: &mut Stats) -> bool;
+    /// Starts a sequence of steps, the right-hand side possibly changed since
+    /// the last call (checks the system against the method). Returns where
+    /// the loop puts `f(t, y)` at the start.
+    fn begin<S: OdeSystem>(&mut self, sys: &S) -> &mut [f64];
 
-    /// `f(t, y)` from [`Self::begin`] and two scratch vectors of the state's length.
+    /// `f(t, y)` at the start of the step and two scratch vectors of the state's length.
     fn slope_and_scratch(&mut self) -> (&[f64], &mut [f64], &mut [f64]);
 
     /// One step of size `h` from `(t, y)`: leaves the result for
-    /// [`Self::end`] and returns the scaled RMS error estimate (infinite when
-    /// not finite).
-    fn try_step(&mut self, sys: &impl OdeSystem, t: f64, y: &[f64], h: f64, n: &mut Stats) -> f64;
+    /// [`Self::end`] and returns the scaled RMS error estimate, not finite
+    /// (NaN included) when the step failed.
+    fn try_step(&mut self, sys: &impl OdeSystem, t: f64, y: &[f64], h: f64, st: &mut Stats) -> f64;
 
     /// The step size after an accepted step of size `h` with error `err`
     /// (the method's controller; updates its memory).
@@ -52,9 +52,10 @@ pub trait Method: Clone + std::fmt::Debug + PartialEq {
     /// The state at `t + θh` within the last step (from `y`, of size `h`).
     fn dense(&mut self, y: &[f64], h: f64, theta: f64) -> &[f64];
 
-    /// After an accepted step kept whole, `y` now its end state at `t`:
-    /// prepares the next step. `false` when `f` is not finite there.
-    fn advance<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64], stats: &mut Stats) -> bool;
+    /// After an accepted step kept whole: prepares the next step from its
+    /// end. Returns where the loop puts `f` at the end, `None` when the
+    /// method has it already (first same as last).
+    fn advance(&mut self) -> Option<&mut [f64]>;
 
     /// The controller's memory beyond the proposed step size, for an FMU state.
     fn memory(&self) -> Vec<f64>;
@@ -130,7 +131,7 @@ impl<M: Method> Stepper<M> {
             return Ok(Outcome::Reached);
         }
         let method = &mut self.method;
-        if !method.begin(sys, *t, y, &mut self.stats) {
+        if !slope(method.begin(sys), sys, *t, y, &mut self.stats) {
             return Err(SolverError::NonFinite { t: *t });
         }
         let switches = sys.switch_count();
@@ -185,8 +186,10 @@ impl<M: Method> Stepper<M> {
                 if last {
                     return Ok(Outcome::Reached);
                 }
-                if !method.advance(sys, *t, y, &mut self.stats) {
-                    return Err(SolverError::NonFinite { t: *t });
+                if let Some(f) = method.advance() {
+                    if !slope(f, sys, *t, y, &mut self.stats) {
+                        return Err(SolverError::NonFinite { t: *t });
+                    }
                 }
             } else {
                 self.stats.rejected += 1;
@@ -203,6 +206,13 @@ impl<M: Method> Stepper<M> {
             }
         }
     }
+}
+
+/// Evaluates `f(t, y)` into `f`; `false` when it is not finite.
+fn slope(f: &mut [f64], sys: &impl OdeSystem, t: f64, y: &[f64], stats: &mut Stats) -> bool {
+    sys.rhs(t, y, f);
+    stats.rhs_evals += 1;
+    f.iter().all(|v| v.is_finite())
 }
 
 /// A first step size (Hairer et al. I, II.4) after [`Method::begin`]: an
@@ -279,6 +289,21 @@ mod tests {
             assert_eq!((r, t), (Ok(Outcome::Reached), 3.0));
             assert!((y[0] + (3.0 - 2f64.sqrt()) * 2f64.sqrt()).abs() < 1e-8, "x(3) = {}", y[0]);
         });
+    }
+
+    #[test]
+    fn adaptive_error_follows_tolerance_and_stops_exactly() {
+        for tol in [1e-4, 1e-7, 1e-10] {
+            with_both!(2, tol, |s| {
+                let (mut t, mut y) = (0.0, vec![1.0, 0.0]);
+                let r = s.integrate(&Oscillator, &mut t, &mut y, 10.0, 1_000_000);
+                assert_eq!((r, t), (Ok(Outcome::Reached), 10.0), "stops exactly at t_end");
+                // Local error per step <= tol; over ~10 rad the global error
+                // stays within a small multiple of tol.
+                let err = (y[0] - 10f64.cos()).abs().max((y[1] + 10f64.sin()).abs());
+                assert!(err < 10.0 * tol, "tol {tol}: error {err}");
+            });
+        }
     }
 
     #[test]
