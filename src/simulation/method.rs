@@ -1,0 +1,89 @@
+//! The `solver` parameter and the automatic method rule: which integration
+//! method a parameter set and tolerance get.
+
+use crate::physics::parameters::Parameters;
+
+/// Integration method, the `solver` parameter.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    /// The faster of the two for the fibres' stiffness and the tolerance.
+    Automatic,
+    /// Dormand–Prince 5(4): explicit, cheap steps, bounded by stability.
+    Explicit,
+    /// Rodas4 with the banded Jacobian: L-stable, steps bounded by accuracy.
+    Stiff,
+}
+
+impl Method {
+    /// From the value of the `solver` parameter (0..=2).
+    pub fn from_parameter(value: i64) -> Self {
+        match value {
+            1 => Method::Explicit,
+            2 => Method::Stiff,
+            _ => Method::Automatic,
+        }
+    }
+
+    /// The value of the `solver` parameter that selects this method.
+    pub fn parameter(self) -> u8 {
+        match self {
+            Method::Automatic => 0,
+            Method::Explicit => 1,
+            Method::Stiff => 2,
+        }
+    }
+
+    /// The method [`Method::Automatic`] stands for.
+    ///
+    /// An explicit method's step is bounded by `~3.3/λ` with `λ` the largest
+    /// eigenvalue magnitude of the chain: `4 b_s/m_p` for the overdamped
+    /// axial mode of the segments (damping `b_s = (n+1) b_v`, masses
+    /// `m_p = m_v/n`), or `2 sqrt(k_s/m_p)` for an undamped one. Rodas4's
+    /// step follows the tolerance. Measured crossover (default case, 10 s):
+    /// n = 16 at tol 1e-4 (`λ ≈ 2.5e5 s⁻¹`), 25 at 1e-5, 45 at 1e-6, i.e. a
+    /// threshold growing like `tol^−0.45`.
+    pub fn resolve(self, p: &Parameters, tolerance: f64) -> Method {
+        if self != Method::Automatic {
+            return self;
+        }
+        if p.n_masses == 0 {
+            return Method::Explicit;
+        }
+        let segments = p.segments() as f64;
+        let m_p = p.m_v / p.n_masses as f64;
+        let lambda = (4.0 * segments * p.b_v / m_p).max(2.0 * (segments * p.k_v / m_p).sqrt());
+        let threshold = 2.5e5 * (1e-4 / tolerance).powf(0.45);
+        if lambda > threshold {
+            Method::Stiff
+        } else {
+            Method::Explicit
+        }
+    }
+
+    /// Name for messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Automatic => "automatic",
+            Method::Explicit => "Dormand-Prince 5(4)",
+            Method::Stiff => "Rodas4 (banded Jacobian)",
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn automatic_method_follows_the_chain_stiffness() {
+        let auto = |n_masses, m_v, tol| {
+            Method::Automatic.resolve(&Parameters { n_masses, m_v, ..Parameters::default() }, tol)
+        };
+        assert_eq!(auto(0, 0.017783, 1e-4), Method::Explicit);
+        assert_eq!(auto(10, 0.017783, 1e-4), Method::Explicit, "the default case");
+        assert_eq!(auto(40, 0.017783, 1e-4), Method::Stiff);
+        assert_eq!(auto(10, 0.003846, 1e-4), Method::Stiff, "carbon fibres are 4.6x stiffer");
+        assert_eq!(auto(40, 0.017783, 1e-6), Method::Explicit, "Rodas4's steps grow with accuracy");
+        assert_eq!(Method::Stiff.resolve(&Parameters::default(), 1e-4), Method::Stiff);
+    }
+}

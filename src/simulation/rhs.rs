@@ -1,0 +1,47 @@
+//! The right-hand side adapter: the model, the excitation and the branches
+//! of eq. 2 as the [`OdeSystem`] the solver integrates.
+
+use crate::physics::excitation::Excitation;
+use crate::physics::model::Model;
+use crate::solver::{Banded, OdeSystem};
+
+/// The model, the excitation and the branches of eq. 2 form the ODE the
+/// solver integrates.
+pub(crate) struct Rhs<'a> {
+    pub(crate) model: &'a Model,
+    pub(crate) excitation: &'a Excitation,
+    pub(crate) taut: &'a [bool],
+}
+
+impl OdeSystem for Rhs<'_> {
+    #[inline]
+    fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
+        self.model.derivatives(self.excitation, t, y, self.taut, dy);
+    }
+
+    fn bandwidth(&self) -> Option<(usize, usize)> {
+        Some(self.model.jacobian_bandwidth())
+    }
+
+    fn jacobian(&self, t: f64, y: &[f64], jac: &mut Banded) -> bool {
+        self.model.jacobian(self.excitation, t, y, self.taut, jac);
+        true
+    }
+
+    fn time_derivative(&self, t: f64, y: &[f64], ft: &mut [f64]) -> bool {
+        self.model.time_derivative(self.excitation, t, y, self.taut, ft);
+        true
+    }
+
+    fn velocity_of(&self, i: usize) -> Option<usize> {
+        self.model.velocity_of(i)
+    }
+
+    fn switch_count(&self) -> usize {
+        self.model.switch_count()
+    }
+
+    fn switches(&self, t: f64, y: &[f64], g: &mut [f64]) {
+        self.model.switches(self.excitation, t, y, g);
+    }
+}
