@@ -42,11 +42,6 @@ impl Banded {
         Self { n, kl, ku, ld, data: vec![0.0; n * ld], pivots: vec![0; n], inv_diag: vec![0.0; n] }
     }
 
-    /// Dimension `n`.
-    pub fn dim(&self) -> usize {
-        self.n
-    }
-
     /// `(kl, ku)`, the band of the matrix before factorisation.
     pub fn bandwidth(&self) -> (usize, usize) {
         (self.kl, self.ku)
@@ -134,18 +129,6 @@ impl Banded {
         }
     }
 
-    /// `out = A x` (before factorisation).
-    pub fn mul_vec(&self, x: &[f64], out: &mut [f64]) {
-        out.fill(0.0);
-        for (j, &xj) in x.iter().enumerate().take(self.n) {
-            let lo = j.saturating_sub(self.ku);
-            let hi = (j + self.kl).min(self.n - 1);
-            for (i, o) in out.iter_mut().enumerate().take(hi + 1).skip(lo) {
-                *o += self.data[self.index(i, j)] * xj;
-            }
-        }
-    }
-
     /// Factorises `P A = L U` in place (LAPACK `dgbtf2`). On a zero pivot the
     /// contents are unusable and the error names the column.
     pub fn lu_factor(&mut self) -> Result<(), Singular> {
@@ -205,10 +188,8 @@ impl Banded {
             let (_, tail) = a.split_at_mut(col + 1);
             let (mult, tail) = tail.split_at_mut(km);
             mult.iter_mut().for_each(|m| *m *= inv);
-            // tail[0] is element (j + km + 1, j) or beyond: offsets relative
-            // to col + 1 + km.
-            // Column c's rows j..=j+km start at c·(ld − 1) + kv + j: one chunk
-            // of ld − 1 entries per column from column j + 1 on.
+            // Column c's rows j..=j+km start at c·(ld − 1) + kv + j (`tail`
+            // at col + 1 + km): one chunk of ld − 1 entries per column after j.
             let first = (j + 1) * (ld - 1) + kv + j - (col + 1 + km);
             let columns = tail[first..].chunks_mut(ld - 1).take(ju - j);
             if full {
@@ -478,7 +459,7 @@ mod tests {
 
     /// Dense Gaussian elimination with partial pivoting (row-major).
     fn dense_solve(a: &Banded, b: &[f64]) -> Vec<f64> {
-        let n = a.dim();
+        let n = a.n;
         let mut m: Vec<Vec<f64>> = (0..n).map(|i| (0..n).map(|j| a.get(i, j)).collect()).collect();
         let mut x = b.to_vec();
         for k in 0..n {
@@ -516,9 +497,8 @@ mod tests {
             assert!((x - e).abs() < 1e-10 * scale, "n {n} ({kl}, {ku}) d {dominance}: x[{i}]");
         }
         // The residual of the original matrix is small too.
-        let mut r = vec![0.0; n];
-        a.mul_vec(&x, &mut r);
-        for (ri, bi) in r.iter().zip(&b) {
+        for (i, bi) in b.iter().enumerate() {
+            let ri: f64 = (0..n).map(|j| a.get(i, j) * x[j]).sum();
             assert!((ri - bi).abs() < 1e-10 * scale * (kl + ku + 1) as f64);
         }
     }
@@ -621,7 +601,7 @@ mod tests {
         let interleaved: Vec<_> = (0..15).map(|a| (2 * a, 2 * a + 1)).collect();
         for (pairs, kl, ku) in [(chain, 7, 5), (interleaved, 3, 3)] {
             let jac = second_order_jacobian(&mut rng, &pairs, kl, ku);
-            let n = jac.dim();
+            let n = jac.n;
             let (pos, vel) = pairs.iter().copied().unzip();
             let mut so = SecondOrder::new(pos, vel, &jac);
             for alpha in [1e-2, 1.0, 4e4] {
