@@ -8,6 +8,9 @@
 #       the arm64 architecture to dpkg, which also brings libc6 to the version of the arm64 one),
 #       the cross gcc with the arm64 glibc (libc6-dev-arm64-cross, also the loader QEMU runs the
 #       driver against) and qemu-user.
+#   darwin (aarch64-apple-darwin, x86_64-apple-darwin): the same Rust, std rebuilt, linked by Zig
+#       through cargo-zigbuild (both from PyPI: .ci/darwin-toolchain.sh, called at the end), and
+#       llvm-lipo-14 (llvm-14) for the universal FMI 2.0 library.
 # rustc-web installs /usr/bin/rustc and /usr/bin/cargo; a rustup toolchain in ~/.cargo/bin stays
 # first on PATH, and fmu-build calls Debian's by their full path only for foreign platforms.
 # Usage: .ci/cross-toolchains.sh [WHAT:PACKAGE ...]   further packages to install in the same apt
@@ -27,8 +30,10 @@ need=(
     /usr/aarch64-linux-gnu/lib/libc.so.6:libc6-dev-arm64-cross
     /usr/lib/rustlib/aarch64-unknown-linux-gnu/lib:libstd-rust-web-dev:arm64
     qemu-aarch64:qemu-user
+    llvm-lipo-14:llvm-14
     "$@"
 )
+darwin="$(dirname "${BASH_SOURCE[0]}")/darwin-toolchain.sh"
 
 missing=()
 for entry in "${need[@]}"; do
@@ -43,7 +48,7 @@ done
 
 if [ "${#missing[@]}" -eq 0 ]; then
     echo "cross toolchains${1:+ and ${*#*:}} already installed"
-    exit 0
+    exec "$darwin"
 fi
 SUDO=""
 [ "$(id -u)" -eq 0 ] || SUDO="sudo"
@@ -53,3 +58,4 @@ if [[ " ${missing[*]} " == *":arm64 "* ]] && ! dpkg --print-foreign-architecture
 fi
 $SUDO apt-get update -q
 DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+exec "$darwin"

@@ -109,7 +109,7 @@ pub fn build_dir(target_dir: &Path, n_masses: Option<usize>, platform: &Platform
     };
     match platform.toolchain {
         Toolchain::Host => dir,
-        Toolchain::Debian { .. } => dir.join("cross"),
+        Toolchain::Debian { .. } | Toolchain::Zig => dir.join("cross"),
     }
 }
 
@@ -118,7 +118,7 @@ pub fn build_dir(target_dir: &Path, n_masses: Option<usize>, platform: &Platform
 fn release_dir(dir: &Path, platform: &Platform) -> PathBuf {
     match platform.toolchain {
         Toolchain::Host => dir.join("release"),
-        Toolchain::Debian { .. } => dir.join(platform.rust_target).join("release"),
+        Toolchain::Debian { .. } | Toolchain::Zig => dir.join(platform.rust_target).join("release"),
     }
 }
 

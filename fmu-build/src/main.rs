@@ -10,6 +10,7 @@
 compile_error!("fmu-build runs on x86_64 Linux only (it cross-compiles the other platforms)");
 
 mod cargo_build;
+mod darwin;
 mod documentation;
 mod error;
 mod fmi2;
@@ -54,9 +55,11 @@ Options:
                 instead; packages only
   --platforms LIST
                 the binaries to pack: `host` (default: x86_64 Linux, built with this cargo),
-                `all` (x86_64-linux, x86_64-windows, aarch64-linux) or platform names separated
-                by commas. The foreign ones are cross-compiled with Debian's Rust and linkers,
-                which .ci/cross-toolchains.sh installs (apt). The FMI 3.0 FMU carries every one;
+                `all` (x86_64-linux, x86_64-windows, aarch64-linux, aarch64-darwin,
+                x86_64-darwin) or platform names separated by commas (`darwin64`: both darwin
+                ones). The foreign ones are cross-compiled with Debian's Rust and linkers (macOS:
+                Zig), which .ci/cross-toolchains.sh installs. The FMI 3.0 FMU carries every one;
+                FMI 2.0's binaries/darwin64 one universal library of both darwin ones;
                 aarch64-linux shares FMI 2.0's binaries/linux64 with x86_64-linux, so the FMI 2.0
                 FMU carries the first of the two (x86_64-linux if chosen), and
                 `--platforms aarch64-linux --out PATH` builds the aarch64 FMI 2.0 FMU. The FMU is
@@ -182,6 +185,9 @@ fn run(options: &Options) -> Result<()> {
         libraries.push((*platform, bytes));
     }
     let model = ModelDescription::parse(&xml).context(xml_path.display())?;
+    for (platform, bytes) in libraries.iter_mut().filter(|(p, _)| darwin::is_darwin(p)) {
+        *bytes = darwin::finish(bytes, &model.model_identifier).context(platform.name)?;
+    }
     // The pendulum's icon and documentation are drawn from its geometry and equations; the
     // controller's model description says all there is to say about it.
     let extras = match binary {
@@ -210,6 +216,8 @@ fn run(options: &Options) -> Result<()> {
     let fmi2 = platform::fmi2_platforms(&options.platforms);
     let fmi2_binaries: Vec<package::Binary> =
         binaries.iter().filter(|b| fmi2.contains(&b.platform)).copied().collect();
+    let universal = darwin::universal(&fmi2_binaries)?;
+    let fmi2_binaries = darwin::merged(&fmi2_binaries, universal.as_deref());
     package::write_fmu(&fmu, Standard::Fmi2, &content, &model.model_identifier, &fmi2_binaries)?;
     let size = std::fs::metadata(&fmu).context(fmu.display())?.len();
     println!("FMU:              {} ({size} bytes)", fmu.display());
@@ -301,7 +309,8 @@ mod tests {
         assert_eq!(names(&["--platforms", "win64,linux64"]), ["x86_64-linux", "x86_64-windows"]);
         assert_eq!(names(&["--platforms", "aarch64"]), ["aarch64-linux"]);
         // The host's first (the FMI 2.0 FMU's linux64 gets it), the others in the order given.
-        let all = ["x86_64-linux", "aarch64-linux", "x86_64-windows"];
+        let all =
+            ["x86_64-linux", "aarch64-linux", "x86_64-windows", "aarch64-darwin", "x86_64-darwin"];
         assert_eq!(names(&["--platforms", "aarch64,all"]), all);
         assert_eq!(parse(&["--out", "a", "--help"]).unwrap(), None);
     }

@@ -14,6 +14,9 @@ pub enum Toolchain {
     /// package (`libstd-rust-web-dev:<arch>`) where it has one, else rebuilt from rust-web-src
     /// with `-Zbuild-std` (Windows: Debian packages a Windows std only for rustc 1.63).
     Debian { linker: &'static str, std: Std },
+    /// Debian's Rust with std rebuilt, linked by Zig through cargo-zigbuild, the linked library
+    /// then edited into the shipped one (darwin.rs: macOS).
+    Zig,
 }
 
 /// Where a cross build's std comes from.
@@ -47,7 +50,8 @@ pub struct Platform {
     pub toolchain: Toolchain,
 }
 
-/// Every platform fmu-build can build. The first is the machine fmu-build runs on.
+/// Every platform fmu-build can build besides the darwin ones (`crate::darwin::PLATFORMS`; all
+/// of them: [`all`]). The first is the machine fmu-build runs on.
 pub const PLATFORMS: [Platform; 3] = [
     Platform {
         name: "x86_64-linux",
@@ -84,6 +88,11 @@ pub const PLATFORMS: [Platform; 3] = [
     },
 ];
 
+/// Every platform fmu-build can build, in the order of `all`.
+pub fn all() -> impl Iterator<Item = &'static Platform> {
+    PLATFORMS.iter().chain(&crate::darwin::PLATFORMS)
+}
+
 /// The platform fmu-build runs on (fmu-build compiles for x86_64 Linux only, see main.rs).
 pub fn host() -> &'static Platform {
     &PLATFORMS[0]
@@ -93,9 +102,9 @@ pub fn host() -> &'static Platform {
 pub const INSTALL_SCRIPT: &str = ".ci/cross-toolchains.sh";
 
 /// Debian's Rust, the std source it rebuilds for a target and where its std packages go.
-const DEBIAN_RUSTC: &str = "/usr/bin/rustc";
-const DEBIAN_CARGO: &str = "/usr/bin/cargo";
-const DEBIAN_STD_SOURCE: &str = "/usr/lib/rustlib/src/rust/library/std/Cargo.toml";
+pub(crate) const DEBIAN_RUSTC: &str = "/usr/bin/rustc";
+pub(crate) const DEBIAN_CARGO: &str = "/usr/bin/cargo";
+pub(crate) const DEBIAN_STD_SOURCE: &str = "/usr/lib/rustlib/src/rust/library/std/Cargo.toml";
 const DEBIAN_RUSTLIB: &str = "/usr/lib/rustlib";
 
 impl Platform {
@@ -106,7 +115,11 @@ impl Platform {
 
     /// Checks that this platform's toolchain is installed; the error says what to install.
     pub fn check_toolchain(&self, on_path: impl Fn(&str) -> bool) -> Result<()> {
-        let Toolchain::Debian { linker, std } = self.toolchain else { return Ok(()) };
+        let (linker, std) = match self.toolchain {
+            Toolchain::Host => return Ok(()),
+            Toolchain::Zig => return crate::darwin::check_toolchain(self, on_path),
+            Toolchain::Debian { linker, std } => (linker, std),
+        };
         let std = match std {
             Std::Rebuilt => (Path::new(DEBIAN_STD_SOURCE).is_file(), "rust-web-src"),
             Std::Package(package) => {
@@ -170,6 +183,7 @@ impl Platform {
                 }
                 CargoInvocation { program: DEBIAN_CARGO.into(), args, env }
             }
+            Toolchain::Zig => crate::darwin::cargo(self),
         }
     }
 }
@@ -184,16 +198,17 @@ pub struct CargoInvocation {
 }
 
 /// Parses `--platforms`: `host`, `all`, or names (or aliases) separated by commas. `all` is every
-/// platform. Two platforms may share an FMI 2.0 folder (x86_64-linux and aarch64-linux:
+/// platform, `darwin64` both darwin ones. Two platforms may share an FMI 2.0 folder (x86_64-linux and aarch64-linux:
 /// `linux64`); [`fmi2_platforms`] says which of them the FMI 2.0 FMU carries.
 pub fn parse_list(list: &str) -> Result<Vec<&'static Platform>> {
     let mut chosen: Vec<&'static Platform> = Vec::new();
     for name in list.split(',').map(str::trim) {
         let platforms: Vec<&'static Platform> = if name == "all" {
-            PLATFORMS.iter().collect()
+            all().collect()
+        } else if name == "darwin64" {
+            crate::darwin::PLATFORMS.iter().collect()
         } else {
-            let platform = PLATFORMS
-                .iter()
+            let platform = all()
                 .find(|p| p.name == name || p.aliases.contains(&name))
                 .ok_or_else(|| Error::new(unknown(name)))?;
             vec![platform]
@@ -211,31 +226,26 @@ pub fn parse_list(list: &str) -> Result<Vec<&'static Platform>> {
 /// FMI 2.0 folder (fmu-build puts the host's first). FMI 2.0 names Linux folders by word size
 /// only, and importers on x86_64 and aarch64 both open `linux64`, so one FMI 2.0 FMU cannot
 /// carry both Linux libraries; the FMI 3.0 FMU (platform tuples) carries every one of `chosen`.
+/// The darwin libraries all go into `darwin64`'s one universal file (`crate::darwin::universal`).
 pub fn fmi2_platforms<'a>(chosen: &[&'a Platform]) -> Vec<&'a Platform> {
     let mut kept: Vec<&'a Platform> = Vec::new();
     for platform in chosen {
-        if !kept.iter().any(|k| k.fmi2_folder == platform.fmi2_folder) {
+        let universal = crate::darwin::is_darwin(platform);
+        if universal || !kept.iter().any(|k| k.fmi2_folder == platform.fmi2_folder) {
             kept.push(platform);
         }
     }
     kept
 }
 
-/// The message for a platform not in the table; macOS gets the way to add it on a Mac.
+/// The message for a platform not in the table.
 fn unknown(name: &str) -> String {
-    let mac = if name.contains("darwin") || name.contains("mac") {
-        " (macOS binaries need Apple's SDK, which is not available here; docs/platforms.md says \
-         how to add binaries/darwin64 on a Mac)"
-    } else {
-        ""
-    };
-    format!("unknown platform {name:?}{mac}; known: {}", names())
+    format!("unknown platform {name:?}; known: {}, all, darwin64 (both darwin ones)", names())
 }
 
 /// The platform names, with their aliases and folders, for help and error messages.
 pub fn names() -> String {
-    let rows: Vec<String> = PLATFORMS
-        .iter()
+    let rows: Vec<String> = all()
         .map(|p| {
             format!(
                 "{} ({}; FMI 2.0 binaries/{}, FMI 3.0 binaries/{})",
@@ -262,7 +272,11 @@ mod tests {
         assert_eq!(names_of("host"), ["x86_64-linux"]);
         assert_eq!(names_of("linux64,win64"), ["x86_64-linux", "x86_64-windows"]);
         assert_eq!(names_of("x86_64-windows, linux64, win64"), ["x86_64-windows", "x86_64-linux"]);
-        assert_eq!(names_of("all"), ["x86_64-linux", "x86_64-windows", "aarch64-linux"]);
+        let all =
+            ["x86_64-linux", "x86_64-windows", "aarch64-linux", "aarch64-darwin", "x86_64-darwin"];
+        assert_eq!(names_of("all"), all);
+        assert_eq!(names_of("darwin64"), ["aarch64-darwin", "x86_64-darwin"]);
+        assert_eq!(names_of("x86_64-macos,aarch64-darwin"), ["x86_64-darwin", "aarch64-darwin"]);
         assert_eq!(names_of("all,aarch64-linux,win64"), names_of("all"));
         assert_eq!(names_of("aarch64"), ["aarch64-linux"]);
     }
@@ -272,17 +286,19 @@ mod tests {
         let fmi2 = |list: &str| -> Vec<&str> {
             fmi2_platforms(&parse_list(list).unwrap()).iter().map(|p| p.name).collect()
         };
-        assert_eq!(fmi2("all"), ["x86_64-linux", "x86_64-windows"]);
+        // Both darwin libraries: darwin64 holds one universal file of the two.
+        let fmi2_all = ["x86_64-linux", "x86_64-windows", "aarch64-darwin", "x86_64-darwin"];
+        assert_eq!(fmi2("all"), fmi2_all);
         assert_eq!(fmi2("linux64,aarch64"), ["x86_64-linux"]);
         assert_eq!(fmi2("aarch64,win64"), ["aarch64-linux", "x86_64-windows"]);
     }
 
     #[test]
     fn refuses_unknown_names() {
-        let error = parse_list("darwin64").unwrap_err().to_string();
-        assert!(error.contains("unknown platform \"darwin64\""), "{error}");
-        assert!(error.contains("docs/platforms.md"), "{error}");
-        assert!(!parse_list("win32").unwrap_err().to_string().contains("macOS"));
+        let error = parse_list("darwin32").unwrap_err().to_string();
+        assert!(error.contains("unknown platform \"darwin32\""), "{error}");
+        assert!(error.contains("aarch64-darwin"), "{error}");
+        assert!(parse_list("win32").is_err());
     }
 
     #[test]
