@@ -178,7 +178,83 @@ pub fn finish(linked: &[u8], model_identifier: &str) -> Result<Vec<u8>> {
     bytes[trie_offset..trie_offset + new_trie.len()].copy_from_slice(&new_trie);
     bytes[trie_offset + new_trie.len()..trie_offset + trie_size].fill(0);
     put_u32(&mut bytes, size_field, new_trie.len() as u32);
+    hide_symbols(&mut bytes, &commands)?;
     sign(bytes, &commands, &file_name)
+}
+
+/// The symbol table's external definitions that are not FMI functions (Zig leaves the linker's
+/// `__mh_dylib_header` and `___dso_handle` and compiler-builtins' `___isOSVersionAtLeast` and
+/// `___isPlatformVersionAtLeast` there) made local, as ld64 does with an exported-symbols
+/// list: `N_PEXT` ("was a private external") instead of `N_EXT`, moved from the external
+/// definitions to the end of the local ones (LC_DYSYMTAB keeps the three groups contiguous), and
+/// the indirect symbol table renumbered to match. dyld looks symbols up in the export trie only;
+/// this is for `nm -gU` and tools that read the symbol table.
+fn hide_symbols(bytes: &mut [u8], macho: &MachO) -> Result<()> {
+    const N_EXT: u8 = 0x01;
+    const N_PEXT: u8 = 0x10;
+    const INDIRECT_SYMBOL_LOCAL_OR_ABS: u32 = 0xc000_0000;
+    let Some((symoff, nsyms)) = macho.symtab else { return Ok(()) }; // no symbols to hide
+    let dy = macho.dysymtab.ok_or_else(|| Error::new("LC_SYMTAB without LC_DYSYMTAB"))?;
+    let word = |bytes: &[u8], i: usize| u32_at(bytes, dy + 8 + 4 * i).map(|w| w as usize);
+    let (nlocal, iext, next) = (word(bytes, 1)?, word(bytes, 2)?, word(bytes, 3)?);
+    if word(bytes, 0)? != 0 || iext != nlocal || iext + next > nsyms {
+        return Err(Error::new("LC_DYSYMTAB: the symbol groups are not in the usual order"));
+    }
+    if [7, 9, 11, 15].iter().map(|&i| word(bytes, i)).any(|n| n.is_ok_and(|n| n != 0)) {
+        // ntoc, nmodtab, nextrefsyms, nextrel: tables of symbol indices not renumbered here.
+        return Err(Error::new(
+            "LC_DYSYMTAB: tables of contents, modules, external references \
+            or relocations, which fmu-build does not renumber",
+        ));
+    }
+    let strtab = macho.strtab.ok_or_else(|| Error::new("no string table"))?;
+    let entry = |i: usize| symoff + 16 * i;
+    let name = |bytes: &[u8], i: usize| -> Result<Vec<u8>> {
+        let strx = u32_at(bytes, entry(i))? as usize;
+        let names = bytes.get(strtab.0 + strx..strtab.0 + strtab.1).unwrap_or_default();
+        Ok(names.iter().take_while(|&&b| b != 0).copied().collect())
+    };
+    let mut hidden = Vec::new();
+    let mut kept = Vec::new();
+    for i in iext..iext + next {
+        let fmi =
+            EXPORTED.iter().any(|p| name(bytes, i).is_ok_and(|n| n.starts_with(p.as_bytes())));
+        if fmi {
+            kept.push(i)
+        } else {
+            hidden.push(i)
+        }
+    }
+    if hidden.is_empty() {
+        return Ok(());
+    }
+    // new_index[old]: the locals, the hidden ones, the kept ones, the undefined ones.
+    let order: Vec<usize> = hidden.iter().chain(&kept).copied().collect();
+    let mut new_index: Vec<usize> = (0..nsyms).collect();
+    for (k, &old) in order.iter().enumerate() {
+        new_index[old] = iext + k;
+    }
+    let old: Vec<u8> = bytes[entry(iext)..entry(iext + next)].to_vec();
+    for (k, &i) in order.iter().enumerate() {
+        let at = entry(iext + k);
+        let from = 16 * (i - iext);
+        bytes[at..at + 16].copy_from_slice(&old[from..from + 16]);
+        if k < hidden.len() {
+            bytes[at + 4] = (bytes[at + 4] & !N_EXT) | N_PEXT;
+        }
+    }
+    put_u32(bytes, dy + 12, (nlocal + hidden.len()) as u32);
+    put_u32(bytes, dy + 16, (iext + hidden.len()) as u32);
+    put_u32(bytes, dy + 20, kept.len() as u32);
+    let (indirect, n_indirect) = (word(bytes, 12)?, word(bytes, 13)?);
+    for k in 0..n_indirect {
+        let at = indirect + 4 * k;
+        let symbol = u32_at(bytes, at)?;
+        if symbol & INDIRECT_SYMBOL_LOCAL_OR_ABS == 0 && (symbol as usize) < nsyms {
+            put_u32(bytes, at, new_index[symbol as usize] as u32);
+        }
+    }
+    Ok(())
 }
 
 /// The FMI 2.0 FMU's darwin64 library: the universal file of the darwin libraries among
@@ -237,6 +313,8 @@ const MH_MAGIC_64: u32 = 0xfeed_facf;
 const MH_DYLIB: u32 = 6;
 const CPU_TYPE_ARM64: u32 = 0x0100_000c;
 const LC_SEGMENT_64: u32 = 0x19;
+const LC_SYMTAB: u32 = 0x2;
+const LC_DYSYMTAB: u32 = 0xb;
 const LC_ID_DYLIB: u32 = 0xd;
 const LC_CODE_SIGNATURE: u32 = 0x1d;
 const LC_DYLD_INFO: u32 = 0x22;
@@ -279,6 +357,12 @@ struct MachO {
     exports: Option<(usize, usize, usize)>,
     /// LC_CODE_SIGNATURE: the command's offset and the signature's offset.
     signature: Option<(usize, usize)>,
+    /// LC_SYMTAB: the symbol table's offset and number of entries.
+    symtab: Option<(usize, usize)>,
+    /// LC_SYMTAB's string table: offset and size.
+    strtab: Option<(usize, usize)>,
+    /// LC_DYSYMTAB: the command's offset.
+    dysymtab: Option<usize>,
 }
 
 impl MachO {
@@ -330,6 +414,14 @@ impl MachO {
                     }
                 }
                 LC_ID_DYLIB => found.id_dylib = Some((offset, size)),
+                LC_SYMTAB => {
+                    let nsyms = u32_at(bytes, offset + 12)?;
+                    let (off, _) = in_file(u32_at(bytes, offset + 8)?, nsyms.saturating_mul(16))?;
+                    found.symtab = Some((off, nsyms as usize));
+                    found.strtab =
+                        Some(in_file(u32_at(bytes, offset + 16)?, u32_at(bytes, offset + 20)?)?);
+                }
+                LC_DYSYMTAB if size >= 80 => found.dysymtab = Some(offset),
                 LC_DYLD_INFO | LC_DYLD_INFO_ONLY => {
                     let (off, len) =
                         in_file(u32_at(bytes, offset + 40)?, u32_at(bytes, offset + 44)?)?;
