@@ -1,15 +1,18 @@
 #!/usr/bin/env bash
 # The FMU's foreign binaries: installs the cross toolchains (.ci/cross-toolchains.sh, apt), builds
-# with fmu-build --platforms the FMI 2.0 multi-platform FMU (binaries/linux64 + binaries/win64)
-# with the FMI 3.0 one beside it (binaries/x86_64-linux, x86_64-windows, aarch64-linux), and the
+# with fmu-build --platforms the FMI 2.0 multi-platform FMU (binaries/linux64 + binaries/win64 +
+# binaries/darwin64, a universal arm64/x86_64 file) with the FMI 3.0 one beside it
+# (binaries/x86_64-linux, x86_64-windows, aarch64-linux, aarch64-darwin, x86_64-darwin), and the
 # FMI 2.0 aarch64 Linux FMU, then runs tests/cross/test_cross.py: a C driver per platform and FMI
 # version (driver.c, driver3.c) loads each binary (Windows under Wine, aarch64 under QEMU) and its
-# results are compared with x86_64 Linux's.
+# results are compared with x86_64 Linux's; and tests/cross/test_darwin.py, which reads the macOS
+# binaries with LIEF (nothing here runs a Mach-O: exports, install name, minimum macOS, code
+# signature, linked libraries) and runs fmpy validate and fmutool -check on the multi-platform FMUs.
 # The cross-built libraries stay in <target>/cross (cargo's own cache: a second run rebuilds only
 # what changed), the Wine prefix in <target>/wine-prefix. In a target directory that has neither
 # yet (a new clone, as CI's), both are links into a cache of the machine, $FIBRE_PENDULUM_CACHE
 # (default ~/.cache/fibre-pendulum), so that another clone reuses the std that -Zbuild-std built
-# for Windows (minutes; cargo's fingerprints still rebuild whatever changed, and this clone's own
+# for Windows and macOS (minutes; cargo's fingerprints still rebuild whatever changed, and this clone's own
 # crates, whose identity is their path) and the Wine prefix; a new machine builds everything.
 # Usage: tests/cross/run.sh [PYTHON]   (default: .venv/bin/python, with fmpy, numpy, pytest)
 set -euo pipefail

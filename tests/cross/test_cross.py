@@ -1,10 +1,11 @@
 """The FMU's foreign binaries, run where they run: win64 under Wine, aarch64 Linux under QEMU.
 
 tests/cross/run.sh builds the FMUs first (`fmu-build --platforms ...`): the FMI 2.0
-multi-platform FMU (binaries/linux64 and binaries/win64), the FMI 2.0 aarch64 one (its
-binaries/linux64 holds the aarch64 library: FMI 2.0 has one 64-bit Linux folder, see
-fmu-build/src/platform.rs) and the FMI 3.0 one with all three (binaries/x86_64-linux,
-x86_64-windows, aarch64-linux). For each platform and FMI version a C driver (driver.c for FMI 2.0,
+multi-platform FMU (binaries/linux64, binaries/win64 and binaries/darwin64), the FMI 2.0 aarch64
+one (its binaries/linux64 holds the aarch64 library: FMI 2.0 has one 64-bit Linux folder, see
+fmu-build/src/platform.rs) and the FMI 3.0 one with all five (binaries/x86_64-linux,
+x86_64-windows, aarch64-linux, aarch64-darwin, x86_64-darwin). The darwin libraries cannot run
+here; test_darwin.py checks them statically. For each platform and FMI version a C driver (driver.c for FMI 2.0,
 driver3.c for FMI 3.0, both on driver_common.h), compiled for the platform with the FMI headers
 fmpy ships, loads the binary, runs the DefaultExperiment and an FMU-state save/restore, and
 prints phi, F_v1 and F_v2 after every communication step; the foreign runs must agree with the
@@ -279,16 +280,18 @@ def test_fmpy_validates_and_lists_the_platforms():
     assert validate_fmu(str(ARM_FMU)) == []
 
 
-def test_fmpy_validates_the_fmi3_fmu_with_its_three_platforms():
+def test_fmpy_validates_the_fmi3_fmu_with_its_five_platforms():
     """fmpy 0.3.32's supported_platforms names FMI 3.0 folders in its FMI 2.0 words and knows
     only x86_64-linux (linux64), x86_64-windows (win64), i686-linux, x86-windows and the darwin
     ones: it lists no aarch64-linux even for a folder of that name, so that one is read from the
-    archive (fmpy's own loader, on an aarch64 machine, opens binaries/aarch64-linux)."""
+    archive (fmpy's own loader, on an aarch64 machine, opens binaries/aarch64-linux). The two
+    darwin libraries, which nothing here runs, are checked in test_darwin.py."""
     assert validate_fmu(str(FMI3_FMU)) == []
     assert {"linux64", "win64"} <= set(fmpy.supported_platforms(str(FMI3_FMU)))
     with zipfile.ZipFile(FMI3_FMU) as z:
         libraries = {n for n in z.namelist() if n.startswith("binaries/") and not n.endswith("/")}
-    assert libraries == {PLATFORMS[f"fmi3-{name}"].entry for name in NAMES}
+    darwin = {f"binaries/{arch}-darwin/FibrePendulum.dylib" for arch in ("aarch64", "x86_64")}
+    assert libraries == {PLATFORMS[f"fmi3-{name}"].entry for name in NAMES} | darwin
 
 
 def test_no_c_long_in_the_library():
