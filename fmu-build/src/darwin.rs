@@ -750,16 +750,46 @@ mod tests {
         assert_eq!(decode_trie(&encode_trie(&exports[..1])).unwrap(), exports[..1]);
     }
 
+    /// The fixture's symbol table: one local, three external definitions (one an FMI
+    /// function), one undefined symbol; nlist_64 type N_SECT (| N_EXT) or N_UNDF | N_EXT.
+    const SYMBOLS: [(&str, u8); 5] = [
+        ("_local", 0x0e),
+        ("___dso_handle", 0x0f),
+        ("_fmi2DoStep", 0x0f),
+        ("_helper", 0x0f),
+        ("_free", 0x01),
+    ];
+    /// The fixture's indirect symbol table: `_free`, `_helper` and a local (no symbol).
+    const INDIRECT: [u32; 3] = [4, 3, 0x8000_0000];
+
     /// A dylib of the layout Zig writes for x86_64: header, `__TEXT` (one section at 0x1000),
-    /// LC_ID_DYLIB with a build path, LC_DYLD_INFO_ONLY, `__LINKEDIT` with the export trie at
-    /// 0x2000 ending the file; no code signature.
+    /// LC_ID_DYLIB with a build path, LC_DYLD_INFO_ONLY, LC_SYMTAB, LC_DYSYMTAB, `__LINKEDIT`
+    /// at 0x2000 with the export trie, [`SYMBOLS`], [`INDIRECT`] and the string table, ending
+    /// the file; no code signature.
     fn dylib(exports: &[Export]) -> Vec<u8> {
-        let trie = encode_trie(exports);
+        let mut trie = encode_trie(exports);
+        trie.resize(trie.len().next_multiple_of(8), 0);
+        let mut strings = vec![0u8];
+        let mut symbols = Vec::new();
+        for (name, n_type) in SYMBOLS {
+            symbols.extend_from_slice(&(strings.len() as u32).to_le_bytes());
+            symbols.extend_from_slice(&[n_type, 1, 0, 0]);
+            symbols.extend_from_slice(&0x1100u64.to_le_bytes());
+            strings.extend_from_slice(name.as_bytes());
+            strings.push(0);
+        }
+        let symoff = 0x2000 + trie.len();
+        let indirect = symoff + symbols.len();
+        let stroff = indirect + 4 * INDIRECT.len();
+        let mut linkedit = trie.clone();
+        linkedit.extend_from_slice(&symbols);
+        linkedit.extend(INDIRECT.iter().flat_map(|w| w.to_le_bytes()));
+        linkedit.extend_from_slice(&strings);
         let mut bytes = vec![0u8; 32];
         put_u32(&mut bytes, 0, MH_MAGIC_64);
         put_u32(&mut bytes, 4, 0x0100_0007); // x86_64
         put_u32(&mut bytes, 12, MH_DYLIB);
-        put_u32(&mut bytes, 16, 4);
+        put_u32(&mut bytes, 16, 6);
         let segment = |name: &[u8], fileoff: u64, filesize: u64, sections: u32| {
             let mut cmd = Vec::new();
             let size = 72 + 80 * sections;
@@ -790,13 +820,66 @@ mod tests {
         let mut info = [0u32; 12];
         (info[0], info[1], info[10], info[11]) = (LC_DYLD_INFO_ONLY, 48, 0x2000, trie.len() as u32);
         bytes.extend(info.iter().flat_map(|w| w.to_le_bytes()));
-        bytes.extend(segment(b"__LINKEDIT", 0x2000, trie.len() as u64, 0));
+        let (nsyms, strsize) = (SYMBOLS.len() as u32, strings.len() as u32);
+        for word in [LC_SYMTAB, 24, symoff as u32, nsyms, stroff as u32, strsize] {
+            bytes.extend_from_slice(&word.to_le_bytes());
+        }
+        let mut dysymtab = [0u32; 20];
+        dysymtab[..2].copy_from_slice(&[LC_DYSYMTAB, 80]);
+        // ilocalsym, nlocalsym, iextdefsym, nextdefsym, iundefsym, nundefsym
+        dysymtab[2..8].copy_from_slice(&[0, 1, 1, 3, 4, 1]);
+        dysymtab[14..16].copy_from_slice(&[indirect as u32, INDIRECT.len() as u32]);
+        bytes.extend(dysymtab.iter().flat_map(|w| w.to_le_bytes()));
+        bytes.extend(segment(b"__LINKEDIT", 0x2000, linkedit.len() as u64, 0));
         let sizeofcmds = bytes.len() as u32 - 32;
         put_u32(&mut bytes, 20, sizeofcmds);
         bytes.resize(0x1000, 0);
         bytes.resize(0x2000, 0x90); // the "code"
-        bytes.extend_from_slice(&trie);
+        bytes.extend_from_slice(&linkedit);
         bytes
+    }
+
+    /// The symbol table of `bytes`: (name, n_type) in order, and LC_DYSYMTAB's first six
+    /// fields and its indirect symbol table.
+    fn symbol_table(bytes: &[u8]) -> (Vec<(String, u8)>, Vec<u32>, Vec<u32>) {
+        let macho = MachO::parse(bytes).unwrap();
+        let ((symoff, nsyms), (stroff, _)) = (macho.symtab.unwrap(), macho.strtab.unwrap());
+        let symbols = (0..nsyms)
+            .map(|i| {
+                let strx = stroff + u32_at(bytes, symoff + 16 * i).unwrap() as usize;
+                let end = strx + bytes[strx..].iter().position(|&b| b == 0).unwrap();
+                (
+                    String::from_utf8_lossy(&bytes[strx..end]).into_owned(),
+                    bytes[symoff + 16 * i + 4],
+                )
+            })
+            .collect();
+        let dy = macho.dysymtab.unwrap();
+        let fields = (0..6).map(|i| u32_at(bytes, dy + 8 + 4 * i).unwrap()).collect();
+        let (indirect, n) = (u32_at(bytes, dy + 56).unwrap(), u32_at(bytes, dy + 60).unwrap());
+        let table = (0..n).map(|k| u32_at(bytes, (indirect + 4 * k) as usize).unwrap()).collect();
+        (symbols, fields, table)
+    }
+
+    #[test]
+    fn finish_makes_the_other_external_definitions_local() {
+        let shipped = finish(&dylib(&[export("_fmi2DoStep", 0x1100)]), "M").unwrap();
+        let (symbols, fields, indirect) = symbol_table(&shipped);
+        let expected = [
+            ("_local", 0x0e),
+            ("___dso_handle", 0x1e), // N_SECT | N_PEXT: "was a private external"
+            ("_helper", 0x1e),
+            ("_fmi2DoStep", 0x0f),
+            ("_free", 0x01),
+        ];
+        let expected: Vec<(String, u8)> =
+            expected.iter().map(|(n, t)| (n.to_string(), *t)).collect();
+        assert_eq!(symbols, expected);
+        // 3 locals from 0, 1 external definition from 3, 1 undefined from 4.
+        assert_eq!(fields, [0, 3, 3, 1, 4, 1]);
+        // `_helper` moved from index 3 to 2; `_free` and the local entry stay.
+        assert_eq!(indirect, [4, 2, 0x8000_0000]);
+        assert_eq!(signed_pages(&shipped), 3);
     }
 
     /// Reads the ad-hoc signature of `bytes` as a Mac would check it: every page hash.
