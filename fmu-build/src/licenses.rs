@@ -189,7 +189,8 @@ fn std_notice(platform: &Platform) -> Result<StdNotice> {
             }
             Ok(StdNotice { folder: "rust-std", toolchain: run("--version")?, file })
         }
-        Toolchain::Debian { .. } => {
+        // macOS (Zig) links Debian's Rust with its std rebuilt from source, as Windows does.
+        Toolchain::Debian { .. } | Toolchain::Zig => {
             let docs = Path::new("/usr/share/doc");
             let mut found: Vec<PathBuf> = fs::read_dir(docs)
                 .context("listing /usr/share/doc")?
