@@ -102,7 +102,8 @@ fn main() {
                 xd = f.solve(&bd).unwrap();
             }
         });
-        let diff = |x: &[f64]| x.iter().zip(xd.iter()).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        let diff =
+            |x: &[f64]| x.iter().zip(xd.iter()).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
         println!(
             "n_masses {masses} (n = {n}, band ({kl}, {ku})): banded {:.2} us, second-order {:.2} us, \
              nalgebra dense LU {:.2} us ({:.0}x / {:.0}x); max |x - x_dense| {:.1e} / {:.1e}",
