@@ -5,12 +5,11 @@
 //! ([`Simulation::set_time`] and the following methods), while the branches of
 //! the fibre segments stay locked between events ([`Simulation::hold_branches`]).
 //!
-//! One job a module: [`method`] the `solver` parameter and the automatic
-//! rule, [`integrator`] the dispatch to the methods, [`rhs`] the right-hand
-//! side the solver integrates, [`co_simulation`] the stepping to a
-//! communication point, [`model_exchange`] the master-driven API, [`codec`]
-//! the FMU state, [`slots`] the writing of variables, [`derivatives`] the
-//! outputs' derivatives.
+//! One job a module: `method` the `solver` parameter and the automatic
+//! rule, `integrator` the dispatch to the methods, `rhs` the right-hand side
+//! the solver integrates, `co_simulation` the stepping to a communication
+//! point, `model_exchange` the master-driven API, `codec` the FMU state,
+//! `slots` the writing of variables, `derivatives` the outputs' derivatives.
 
 mod co_simulation;
 mod codec;

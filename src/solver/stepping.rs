@@ -18,7 +18,7 @@ pub(crate) const FAC_MIN: f64 = 0.2;
 /// What a one-step method provides to the step loop of [`Stepper`].
 pub trait Method: Clone + std::fmt::Debug + PartialEq {
     /// `1/(q + 1)` for the error estimate of order `q`: the exponent of the
-    /// first step size ([`initial_step`]).
+    /// first step size (`initial_step`).
     const ERROR_EXPONENT: f64;
     /// The exponent of `err` in the rejection rule `h_new = h ·
     /// max(SAFETY · err^−e, FAC_MIN)` (the controller's own on acceptance).
