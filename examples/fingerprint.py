@@ -8,6 +8,7 @@ cases say whether two FMUs behave identically, whatever their sources:
     python examples/fingerprint.py target/fmu/FibrePendulum.fmu
     python examples/fingerprint.py --compare A.fmu B.fmu   # per case: identical, or max |difference|
     python examples/fingerprint.py --json out.json X.fmu   # the hashes as JSON
+    python examples/fingerprint.py --results X.fmu   # the results fingerprint (provenance of the verification data)
 
 The FMI version (2.0 or 3.0) comes from the FMU's model description. Cases:
 the default experiment's parameters (10 masses, tol 1e-4, 1 ms communication
@@ -19,6 +20,22 @@ FMI 3.0 also ``n_masses`` 2 set in Configuration Mode. The log is recorded with
 logging on (life-cycle events, solver statistics, warnings, errors; not the
 per-call trace, which only fmi2SetDebugLogging enables), the temporary unzip
 directory replaced by ``<fmu>``.
+
+The *results* fingerprint (``--results``, ``results_fingerprint()``) is the
+part of the behaviour that the verification data depend on, and the
+criterion of ``fmu_identity``: the outputs and calculated parameters of a
+few short Co-Simulation runs of the FMI 2.0 FMU, made with the sweep's own
+call sequence (``sweep.FmuRunner.start``: one instance, reset between runs,
+parameters and held inputs set before initialization), covering the settings
+the report reads (automatic solver, DOPRI5, Rodas4, tighter tolerances,
+massless, preload, amplitude, phase, heavy fibres) and whether a parameter set
+the report calls not representable is refused.  It leaves out what the data
+do not depend on: log wording (a reworded message changes no result; the
+report quotes the refusal, but the spot re-run also compares only whether
+there is one), solver statistics and the serialized FMU state (its layout
+can change without a result changing).  Bit-exact: any difference in any
+sample, however small, counts, and ``verification_report.py --check`` then
+re-runs spot points, which judge it within the numerics' sensitivity.
 """
 
 from __future__ import annotations
@@ -205,12 +222,121 @@ def compare(a: dict[str, Run], b: dict[str, Run]) -> list[str]:
     return lines
 
 
+# ---------------------------------------------------------------------------
+# the results fingerprint: what the verification data depend on
+
+#: Bumped when RESULT_CASES or the hashing changes (hashed in, so that two
+#: fingerprints of different definitions never compare equal).
+RESULTS_VERSION = 1
+
+
+@dataclass(frozen=True)
+class ResultCase:
+    name: str
+    f: float  # excitation frequency [Hz], set like the sweep's f
+    stop: float
+    values: tuple = ()  # (name, value) set before initialization, as in paper_cases
+    tolerance: float = TOL
+
+
+RESULT_CASES = (
+    ResultCase("default_5Hz", 5.0, 1.0),
+    ResultCase("massless_4.3Hz", 4.3, 1.0, (("n_masses", 0),)),
+    ResultCase("preload_661N_3.83Hz", 3.83, 0.5, (("F_pre_paper", 661.0),)),
+    ResultCase("x0_0.2m_115Hz", 115.0, 0.2, (("x0", 0.2),)),
+    ResultCase("psi_pi_2_10Hz", 10.0, 0.5, (("psi", math.pi / 2),)),
+    ResultCase("heaviest_2_masses_40Hz", 40.0, 0.2, (("n_masses", 2), ("m_v", 1.269))),
+    ResultCase("dopri5_1e-8", 5.0, 0.2, (("solver", 1),), 1e-8),
+    ResultCase("rodas4_1e-6", 5.0, 0.2, (("solver", 2),), 1e-6),
+    ResultCase("refused_preload_1099N", 5.0, 0.1, (("F_pre_paper", 1099.0),)),
+)
+
+
+def _result_case_sha256(runner, md, case: ResultCase) -> str:
+    """SHA-256 of one case: every output at every communication point and the
+    calculated parameters after initialization, or the fact of a refusal."""
+    import sweep  # sibling module; imported here so that the fingerprint above needs no dask
+
+    from fmpy.fmi1 import FMICallException
+    from fmpy.fmi2 import fmi2Discard, fmi2LastSuccessfulTime, fmi2Terminated
+
+    variables = {v.name: v for v in md.modelVariables}
+    params = [sweep.Parameter(n, variables[n].valueReference, variables[n].type, v) for n, v in case.values]
+    outputs = sorted(v.name for v in md.modelVariables if v.causality == "output" and v.type == "Real")
+    calculated = sorted(v.name for v in md.modelVariables if v.causality == "calculatedParameter" and v.type == "Real")
+    h = hashlib.sha256(f"results v{RESULTS_VERSION}\0{case!r}\0".encode())
+    try:
+        runner.start(case.f, params, sweep.Settings(case.stop, STEP, case.tolerance))
+    except sweep.SweepError:
+        h.update(b"refused")  # not the message: its wording is no result
+        return h.hexdigest()
+    s = runner.slave
+    h.update(("\0".join(calculated) + "\0").encode())
+    h.update(np.asarray(s.getReal([variables[n].valueReference for n in calculated]), dtype="<f8").tobytes())
+    h.update(("\0".join(outputs) + "\0").encode())
+    vrs = [variables[n].valueReference for n in outputs]
+    rows = [s.getReal(vrs)]
+    t_end = 0.0
+    for t, step in sweep.communication_points(case.stop, STEP):
+        try:
+            s.doStep(currentCommunicationPoint=t, communicationStepSize=step)
+            t_end = t + step
+        except FMICallException as exc:
+            if exc.status != fmi2Discard or not s.getBooleanStatus(fmi2Terminated):
+                raise
+            t_end = s.getRealStatus(fmi2LastSuccessfulTime)
+            rows.append(s.getReal(vrs))
+            h.update(b"discarded")
+            break
+        rows.append(s.getReal(vrs))
+    try:
+        s.terminate()
+    except FMICallException:
+        pass  # a discarded run may refuse; the next start resets
+    h.update(np.asarray(rows, dtype="<f8").tobytes() + np.float64(t_end).tobytes())
+    return h.hexdigest()
+
+
+def results_fingerprint(fmu: Path, cases: tuple[ResultCase, ...] | None = None) -> dict:
+    """{"sha256": overall, "cases": {name: sha256}, "version": RESULTS_VERSION,
+    "seconds": wall time} of the FMI 2.0 FMU at ``fmu``."""
+    import time
+
+    import sweep
+
+    cases = RESULT_CASES if cases is None else cases
+    t0 = time.perf_counter()
+    fmu_bytes, md = sweep.load_fmu(Path(fmu))
+    runner = sweep.FmuRunner(fmu_bytes, instance_name="results-fingerprint")
+    try:
+        per_case = {c.name: _result_case_sha256(runner, md, c) for c in cases}
+    finally:
+        runner.close()
+    h = hashlib.sha256(f"results v{RESULTS_VERSION}\0".encode())
+    for name in sorted(per_case):
+        h.update(name.encode() + b"\0" + per_case[name].encode())
+    return {"sha256": h.hexdigest(), "cases": per_case, "version": RESULTS_VERSION,
+            "seconds": round(time.perf_counter() - t0, 2)}
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("fmu", type=Path, nargs="?")
     ap.add_argument("--compare", nargs=2, type=Path, metavar=("A", "B"))
     ap.add_argument("--json", type=Path, help="write {case: sha256, overall: sha256} here")
+    ap.add_argument("--results", action="store_true",
+                    help="the results fingerprint only (what fmu_identity records with the verification data)")
     args = ap.parse_args(argv)
+    if args.results:
+        if not args.fmu:
+            ap.error("--results needs an FMU path")
+        res = results_fingerprint(args.fmu)
+        for name, sha in res["cases"].items():
+            print(f"{sha}  {name}")
+        print(f"{res['sha256']}  overall ({res['seconds']} s)")
+        if args.json:
+            args.json.write_text(json.dumps(res, indent=1) + "\n")
+        return 0
     if args.compare:
         a, b = (fingerprint(p) for p in args.compare)
         for line in compare(a, b):

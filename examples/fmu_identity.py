@@ -1,18 +1,25 @@
-"""The identity of an FMU: which sources built it and which binary it carries.
+"""The identity of an FMU: what it computes, and which binary it is.
 
-    sources_sha256  SHA-256 over (path, content) of every file that builds the
-                    FMU (``SOURCE_PATHS`` below, walked in sorted order, build
-                    output and caches left out)
+    results_sha256  the results fingerprint (``fingerprint.results_fingerprint``):
+                    SHA-256 over the outputs and calculated parameters of a
+                    few short runs, and whether a not representable
+                    parameter set is refused; ``results_cases`` holds one
+                    hash per case
     binary_sha256   SHA-256 of the shared library inside the .fmu
                     (``binaries/<platform>/*.so|dll|dylib``; the zip itself
-                    carries timestamps)
+                    carries timestamps), for the reader
+    git_commit      HEAD of the tree the FMU was built in, for the reader
 
-The sources hash says what the FMU computes; the binary hash differs also
-with the build directory and the toolchain (the library embeds paths), so a
-fresh clone elsewhere has another binary hash for the same sources.  The
-verification data record both (``docs/verification/data/fmu_identity.json``);
-``verification_report.py --check`` compares them with the current tree and
-FMU and, where they differ, re-runs spot points (``paper_spot.py``).
+Two FMUs are the same for the verification data when their results
+fingerprints are equal: a test-only change, a reworded message, a comment
+or a refactoring that keeps every result bit for bit changes the sources
+(and often the library) but not the results.  The library hash and the
+commit say which FMU made the data; they are not compared (the library
+differs also with the build directory and the toolchain).  The verification
+data record the identity (``docs/verification/data/fmu_identity.json``);
+``verification_report.py --check`` compares its results fingerprint with the
+current FMU's and, only where they differ, re-runs spot points
+(``paper_spot.py``).
 """
 
 from __future__ import annotations
@@ -20,50 +27,20 @@ from __future__ import annotations
 import hashlib
 import json
 import subprocess
+import sys
 import zipfile
 from pathlib import Path
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 IDENTITY_JSON = "fmu_identity.json"
-
-#: Files and directories whose content builds the FMU (relative to the repo
-#: root), the FMI layer (fmi-export/), the generator of the Rust interface (fmi-codegen/), the
-#: build script's modules (build/: the FMI 3.0 description, the icon) and the FMU's prose (fmu/).
-SOURCE_PATHS = (
-    "Cargo.toml", "Cargo.lock", "build.rs", "build", "src", "modelDescription", "fmu", "fmu-build", "fmi-export",
-    "fmi-codegen"
-)
-_SKIP_DIRS = {"target", "__pycache__", ".git"}
 _LIB_SUFFIXES = (".so", ".dll", ".dylib")
+#: results fingerprints computed in this process, by (library hash, cases):
+#: one library computes the same results (the runs are deterministic).
+_RESULTS_MEMO: dict[tuple[str, str], dict] = {}
 
 
 class IdentityError(Exception):
     """Data of one FMU would be mixed with another's, or their FMU is unknown."""
-
-
-def source_files(root: Path = REPO_ROOT) -> list[Path]:
-    """The files of SOURCE_PATHS under ``root``, sorted by relative path."""
-    out = []
-    for rel in SOURCE_PATHS:
-        p = root / rel
-        if p.is_file():
-            out.append(p)
-        elif p.is_dir():
-            out.extend(
-                f for f in p.rglob("*") if f.is_file() and not _SKIP_DIRS.intersection(f.relative_to(root).parts)
-            )
-    return sorted(out, key=lambda f: f.relative_to(root).as_posix())
-
-
-def sources_sha256(root: Path = REPO_ROOT) -> str:
-    """SHA-256 over the relative path and content of every source file."""
-    h = hashlib.sha256()
-    for f in source_files(root):
-        data = f.read_bytes()
-        h.update(f.relative_to(root).as_posix().encode() + b"\0")
-        h.update(len(data).to_bytes(8, "little"))
-        h.update(data)
-    return h.hexdigest()
 
 
 def binary_sha256(fmu: Path) -> str:
@@ -88,19 +65,40 @@ def git_commit(root: Path = REPO_ROOT) -> str | None:
     return out.stdout.strip()
 
 
+def results(fmu: Path, binary: str | None = None) -> dict:
+    """The results fingerprint of ``fmu`` (computed once per library and process)."""
+    if str(Path(__file__).resolve().parent) not in sys.path:
+        sys.path.insert(0, str(Path(__file__).resolve().parent))
+    import fingerprint  # sibling module: needs fmpy, which the data's makers use anyway
+
+    key = (binary or binary_sha256(fmu), repr(fingerprint.RESULT_CASES))
+    if key not in _RESULTS_MEMO:
+        _RESULTS_MEMO[key] = fingerprint.results_fingerprint(fmu)
+    return _RESULTS_MEMO[key]
+
+
 def identity(fmu: Path, root: Path = REPO_ROOT) -> dict:
-    """The identity of ``fmu`` built from the tree at ``root``."""
+    """The identity of ``fmu`` built in the tree at ``root``."""
+    binary = binary_sha256(fmu)
+    res = results(fmu, binary)
     return {
-        "sources_sha256": sources_sha256(root),
-        "binary_sha256": binary_sha256(fmu),
-        "source_paths": list(SOURCE_PATHS),
+        "results_sha256": res["sha256"],
+        "results_cases": res["cases"],
+        "results_version": res["version"],
+        "binary_sha256": binary,
         "git_commit": git_commit(root),
     }
 
 
 def differences(recorded: dict, current: dict) -> list[str]:
-    """Which of the two hashes differ ('sources', 'binary'), empty if none."""
-    return [k for k in ("sources", "binary") if recorded.get(f"{k}_sha256") != current.get(f"{k}_sha256")]
+    """The cases whose results differ (all of them when ``recorded`` has no
+    results fingerprint or one of another definition), empty if none."""
+    if recorded.get("results_sha256") == current["results_sha256"]:
+        return []
+    old = recorded.get("results_cases")
+    if not old or recorded.get("results_version") != current.get("results_version"):
+        return ["results (not recorded)" if not old else "results (another fingerprint version)"]
+    return sorted(n for n in set(old) | set(current["results_cases"]) if old.get(n) != current["results_cases"].get(n))
 
 
 def load(data_dir: Path) -> dict | None:
@@ -128,7 +126,7 @@ def record(data_dir: Path, fmu: Path) -> dict:
     diff = differences(recorded, current)
     if diff:
         raise IdentityError(
-            f"{data_dir} was made by another FMU ({' and '.join(diff)} hash differ from {fmu}): adding runs of this "
+            f"{data_dir} was made by another FMU (its results differ from {fmu}'s: {', '.join(diff)}): adding runs of this "
             "FMU would mix two FMUs' results; delete the directory's files to regenerate everything"
         )
     return recorded

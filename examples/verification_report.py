@@ -1119,9 +1119,18 @@ def spots(d: RecordingData) -> list[ps.Spot]:
     return ps.unique(out)
 
 
+def _fmu_words(fmu: dict, where: str = "") -> str:
+    """'the FMU with library SHA-256 `…` (built at commit …; results fingerprint `…`)'."""
+    commit = fmu.get("git_commit")
+    res = fmu.get("results_sha256")
+    words = f"results fingerprint `{res[:16]}…`" if res else "recorded before results fingerprints, none known"
+    built = f"built at commit {commit[:10]}; " if commit else ""
+    return f"the FMU with library SHA-256 `{fmu['binary_sha256'][:16]}…` ({built}{words}{where})"
+
+
 def provenance_text(d: Data) -> str:
-    """Which FMU made the data and, if another one, what the stored spot
-    re-run (``--spot``) with the FMU it names found."""
+    """Which FMU made the data and what the stored spot re-run (``--spot``)
+    with the FMU it names found."""
     identity = fmu_identity.load(d.dir)
     if identity is None:
         made = (
@@ -1129,26 +1138,22 @@ def provenance_text(d: Data) -> str:
             f"{fmu_identity.IDENTITY_JSON}`)."
         )
     else:
-        commit = identity.get("git_commit")
-        made = (
-            f"**Made by:** the FMU built from sources with SHA-256 `{identity['sources_sha256'][:16]}…` "
-            f"({', '.join(identity['source_paths'])}{f'; at commit {commit[:10]}' if commit else ''}), library "
-            f"SHA-256 `{identity['binary_sha256'][:16]}…` (`data/{fmu_identity.IDENTITY_JSON}`)."
-        )
+        made = f"**Made by:** {_fmu_words(identity, f'; `data/{fmu_identity.IDENTITY_JSON}`')}."
     made += (
-        " `--check` compares it with the current tree and FMU; where they differ it re-runs every marginal-window "
+        " The data are stale when the current FMU's results differ: `--check` compares its results fingerprint "
+        "(outputs and calculated parameters of a few short runs, `examples/fingerprint.py --results`) with the "
+        "data's and with that of the stored spot re-run; only where both differ it re-runs every marginal-window "
         "point and points of every claim with the current FMU (`examples/paper_spot.py`) and fails unless they "
-        "reproduce the data within the numerics' sensitivity."
+        "reproduce the data within the numerics' sensitivity. A change of sources that keeps every result (a "
+        "test, a message, a refactoring) needs no re-run."
     )
     spot = ps.load_result(d.dir)
     if spot is None:
         return made
     bad = [o for o in spot["outcomes"] if not o["ok"]]
-    fmu = spot["fmu"]
     text = (
-        f" Spot re-run (`--spot`) with the FMU of sources `{fmu['sources_sha256'][:16]}…` (library "
-        f"`{fmu['binary_sha256'][:16]}…`): {len(spot['outcomes']) - len(bad)} of {len(spot['outcomes'])} points and "
-        "measurements reproduce"
+        f" Spot re-run (`--spot`) with {_fmu_words(spot['fmu'])}: "
+        f"{len(spot['outcomes']) - len(bad)} of {len(spot['outcomes'])} points and measurements reproduce"
     )
     if not bad:
         return made + text + "."
@@ -1176,10 +1181,11 @@ def spot_rerun(data_dir: Path, fmu: Path) -> dict:
 
 
 def check_provenance(data_dir: Path, fmu: Path, cache: Path) -> int:
-    """0 if the data were made by ``fmu`` built from this tree, or if the
-    spot re-run with ``fmu`` reproduces them; else 1.  The spot result is
-    taken from ``data_dir`` (``--spot``) or ``cache`` when it was made with
-    the same FMU on the same data, else computed (and cached)."""
+    """0 if the data were made by an FMU with the results of ``fmu`` (equal
+    results fingerprints), or if the spot re-run with ``fmu`` reproduces
+    them; else 1.  The spot result is taken from ``data_dir`` (``--spot``)
+    or ``cache`` when it was made on the same data by an FMU with the
+    results of ``fmu``, else computed (and cached)."""
     if not fmu.is_file():
         print(
             f"{PROG}: {fmu} is missing: build it (cargo run --release -p fmu-build) so that --check can tell "
@@ -1191,18 +1197,21 @@ def check_provenance(data_dir: Path, fmu: Path, cache: Path) -> int:
     current = fmu_identity.identity(fmu)
     diff = ["identity"] if recorded is None else fmu_identity.differences(recorded, current)
     if not diff:
-        print(f"{PROG}: the data were made by the current FMU ({fmu})", file=sys.stderr)
+        print(f"{PROG}: the data were made by an FMU with the results of {fmu} (results fingerprint "
+              f"{current['results_sha256'][:16]}…, {fmu_identity.results(fmu)['seconds']} s)", file=sys.stderr)
         return 0
-    print(f"{PROG}: the data were made by another FMU ({', '.join(diff)} differ): spot re-run with {fmu}", file=sys.stderr)
+    print(f"{PROG}: the data were made by an FMU with other results (cases: {', '.join(diff)})", file=sys.stderr)
     data_hash = data_sha256(data_dir)
     result = None
     for where in (data_dir, cache.parent):
         stored = ps.load_result(where, cache.name if where == cache.parent else ps.RESULT_JSON)
         if stored and not fmu_identity.differences(stored["fmu"], current) and stored["data_sha256"] == data_hash:
-            print(f"{PROG}: (the spot re-run with this FMU on these data, stored in {where})", file=sys.stderr)
+            print(f"{PROG}: the spot re-run stored in {where} was made on these data by an FMU with the results of "
+                  f"{fmu} (results fingerprint {current['results_sha256'][:16]}…)", file=sys.stderr)
             result = stored
             break
     if result is None:
+        print(f"{PROG}: spot re-run with {fmu}", file=sys.stderr)
         result = spot_rerun(data_dir, fmu)
         ps.store_result(result, cache.parent, cache.name)
     for o in result["outcomes"]:
