@@ -98,7 +98,8 @@ def differences(recorded: dict, current: dict) -> list[str]:
     old = recorded.get("results_cases")
     if not old or recorded.get("results_version") != current.get("results_version"):
         return ["results (not recorded)" if not old else "results (another fingerprint version)"]
-    return sorted(n for n in set(old) | set(current["results_cases"]) if old.get(n) != current["results_cases"].get(n))
+    cases = sorted(n for n in set(old) | set(current["results_cases"]) if old.get(n) != current["results_cases"].get(n))
+    return cases or ["results"]
 
 
 def load(data_dir: Path) -> dict | None:

@@ -1,8 +1,10 @@
 """Spot re-run of the verification data with the current FMU.
 
-When the FMU that made ``docs/verification/data`` (``fmu_identity.json``)
-is not the current one, ``verification_report.py --check`` re-runs a few of
-the committed sweep points with the current FMU instead of trusting them:
+When the current FMU's results fingerprint (``fingerprint.results_fingerprint``)
+differs from that of the FMU that made ``docs/verification/data``
+(``fmu_identity.json``) and from that of the stored spot re-run,
+``verification_report.py --check`` re-runs a few of the committed sweep
+points with the current FMU instead of trusting them:
 
 * every *marginal* point of the sensitivity windows (a frequency where the
   solvers and tolerances disagree on the flip or differ by more than 10 %,

@@ -1123,8 +1123,8 @@ def _fmu_words(fmu: dict, where: str = "") -> str:
     """'the FMU with library SHA-256 `…` (built at commit …; results fingerprint `…`)'."""
     commit = fmu.get("git_commit")
     res = fmu.get("results_sha256")
-    words = f"results fingerprint `{res[:16]}…`" if res else "recorded before results fingerprints, none known"
-    built = f"built at commit {commit[:10]}; " if commit else ""
+    words = f"results fingerprint `{res[:16]}…`" if res else "no results fingerprint: the record predates them"
+    built = f"recorded at commit {commit[:10]}; " if commit else ""
     return f"the FMU with library SHA-256 `{fmu['binary_sha256'][:16]}…` ({built}{words}{where})"
 
 
@@ -1200,7 +1200,7 @@ def check_provenance(data_dir: Path, fmu: Path, cache: Path) -> int:
         print(f"{PROG}: the data were made by an FMU with the results of {fmu} (results fingerprint "
               f"{current['results_sha256'][:16]}…, {fmu_identity.results(fmu)['seconds']} s)", file=sys.stderr)
         return 0
-    print(f"{PROG}: the data were made by an FMU with other results (cases: {', '.join(diff)})", file=sys.stderr)
+    print(f"{PROG}: the data were made by an FMU with other results (differ: {', '.join(diff)})", file=sys.stderr)
     data_hash = data_sha256(data_dir)
     result = None
     for where in (data_dir, cache.parent):
