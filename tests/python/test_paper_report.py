@@ -67,8 +67,9 @@ def test_committed_report_matches_its_data():
 
 
 def test_committed_data_are_the_current_fmus_or_reproduced_by_it():
-    """--check with provenance: the data's FMU identity is the current one,
-    or the spot re-run with the current FMU reproduces them."""
+    """--check with provenance: the data's results fingerprint (or that of
+    the stored spot re-run) is the current FMU's, or the spot re-run with the
+    current FMU reproduces them."""
     proc = run("verification_report.py", "--check")
     assert proc.returncode == 0, proc.stderr
 
@@ -81,34 +82,95 @@ def test_provenance_check_passes_for_data_of_the_current_fmu(tmp_path, fmu_path)
     assert not (tmp_path / "cache.json").exists(), "no spot re-run was needed"
 
 
-def test_data_of_another_binary_pass_by_a_spot_rerun_that_is_then_cached(tmp_path, fmu_path):
-    """The path of a clone whose toolchain builds another library from the same
-    sources: --check re-runs the spot points (~1 min), which reproduce the
-    committed data, stores the outcome, and the next check reads it."""
+def _committed_data_made_by(tmp_path, identity: dict) -> Path:
+    """A copy of the committed data with ``identity`` as the FMU that made
+    them and no stored spot re-run."""
     import json
     import shutil
 
-    vr, fi = load("verification_report"), load("fmu_identity")
+    fi = load("fmu_identity")
     data = tmp_path / "data"
     shutil.copytree(REPO_ROOT / "docs" / "verification" / "data", data)
     (data / load("paper_spot").RESULT_JSON).unlink(missing_ok=True)  # the committed re-run would answer
-    identity = json.loads((data / fi.IDENTITY_JSON).read_text(encoding="utf-8"))
-    (data / fi.IDENTITY_JSON).write_text(json.dumps({**identity, "binary_sha256": "0" * 64}), encoding="utf-8")
+    (data / fi.IDENTITY_JSON).write_text(json.dumps(identity), encoding="utf-8")
+    return data
+
+
+def test_a_changed_source_with_identical_results_is_not_stale(tmp_path, fmu_path):
+    """Data made by an FMU of other sources (another library, another commit,
+    a source hash of the old scheme) whose results fingerprint is the current
+    FMU's: not stale, no spot re-run."""
+    vr, fi = load("verification_report"), load("fmu_identity")
+    other_build = {
+        **fi.identity(fmu_path),
+        "binary_sha256": "1" * 64,
+        "git_commit": "2" * 40,
+        "sources_sha256": "3" * 64,
+    }
+    data = _committed_data_made_by(tmp_path, other_build)
     cache = tmp_path / "spot_cache.json"
     assert vr.check_provenance(data, fmu_path, cache) == 0
-    outcomes = json.loads(cache.read_text(encoding="utf-8"))["outcomes"]
-    assert len(outcomes) >= 20 and all(o["ok"] is True for o in outcomes)
+    assert not cache.exists(), "identical results need no spot re-run"
+
+
+def test_results_fingerprint_sees_a_changed_result(tmp_path, fmu_path, monkeypatch):
+    """An FMU whose results differ (here: the default case with m_v changed
+    by one part in 1e9, a stand-in for an FMU computing other numbers) has
+    another fingerprint, in that case only; a record of the old scheme (a
+    source hash, no results) counts as other results whatever its library."""
+    import dataclasses
+
+    fp, fi = load("fingerprint"), load("fmu_identity")
+    base = fp.results_fingerprint(fmu_path)
+    assert base["seconds"] < 30, base["seconds"]
+    default = fp.RESULT_CASES[0]
+    changed = (dataclasses.replace(default, values=(("m_v", 0.017783 * (1 + 1e-9)),)), *fp.RESULT_CASES[1:])
+    other = fp.results_fingerprint(fmu_path, changed)
+    assert other["sha256"] != base["sha256"]
+    assert [n for n in base["cases"] if base["cases"][n] != other["cases"][n]] == [default.name]
+    # fmu_identity.differences names the case that differs
+    recorded = {**fi.identity(fmu_path), "results_sha256": other["sha256"], "results_cases": other["cases"]}
+    assert fi.differences(recorded, fi.identity(fmu_path)) == [default.name]
+    old_scheme = {"sources_sha256": "0" * 64, "binary_sha256": fi.binary_sha256(fmu_path)}
+    assert fi.differences(old_scheme, fi.identity(fmu_path)) == ["results (not recorded)"], "the library is no criterion"
+
+
+def test_data_of_other_results_pass_by_a_spot_rerun_that_is_then_cached(tmp_path, fmu_path):
+    """Data made by an FMU with other results (its results fingerprint
+    differs in one case): --check re-runs the spot points (~1 min), which
+    reproduce the committed data, stores the outcome, and the next check
+    reads it."""
+    import json
+
+    vr, fi = load("verification_report"), load("fmu_identity")
+    current = fi.identity(fmu_path)
+    first = next(iter(current["results_cases"]))
+    other_results = {
+        **current,
+        "results_sha256": "0" * 64,
+        "results_cases": {**current["results_cases"], first: "0" * 64},
+    }
+    data = _committed_data_made_by(tmp_path, other_results)
+    cache = tmp_path / "spot_cache.json"
+    assert vr.check_provenance(data, fmu_path, cache) == 0
+    stored = json.loads(cache.read_text(encoding="utf-8"))
+    assert stored["fmu"]["results_sha256"] == current["results_sha256"]
+    assert len(stored["outcomes"]) >= 20 and all(o["ok"] is True for o in stored["outcomes"])
     cache.write_text(cache.read_text(encoding="utf-8").replace('"ok": true', '"ok": false', 1), encoding="utf-8")
     assert vr.check_provenance(data, fmu_path, cache) == 1, "the stored outcome is read, not re-run"
 
 
 def test_identity_refuses_to_mix_two_fmus(tmp_path, fmu_path):
+    """Resuming data of an FMU with other results is refused; of another
+    library with the same results it is allowed."""
+    import json
+
     fi = load("fmu_identity")
     fi.record(tmp_path, fmu_path)
     recorded = fi.load(tmp_path)
-    (tmp_path / fi.IDENTITY_JSON).write_text(
-        __import__("json").dumps({**recorded, "sources_sha256": "0" * 64}), encoding="utf-8"
-    )
+    (tmp_path / fi.IDENTITY_JSON).write_text(json.dumps({**recorded, "binary_sha256": "0" * 64}), encoding="utf-8")
+    assert fi.record(tmp_path, fmu_path)["binary_sha256"] == "0" * 64, "same results: the data stay the record"
+    (tmp_path / fi.IDENTITY_JSON).write_text(json.dumps({**recorded, "results_sha256": "0" * 64}), encoding="utf-8")
     with pytest.raises(fi.IdentityError, match="another FMU"):
         fi.record(tmp_path, fmu_path)
     unknown = tmp_path / "unknown"
@@ -116,15 +178,6 @@ def test_identity_refuses_to_mix_two_fmus(tmp_path, fmu_path):
     (unknown / "sweeps.csv").write_text("f\n", encoding="utf-8")
     with pytest.raises(fi.IdentityError, match="unknown"):
         fi.record(unknown, fmu_path)
-
-
-def test_sources_hash_changes_with_a_source_file(tmp_path):
-    fi = load("fmu_identity")
-    (tmp_path / "src").mkdir()
-    (tmp_path / "src" / "lib.rs").write_text("fn a() {}", encoding="utf-8")
-    before = fi.sources_sha256(tmp_path)
-    (tmp_path / "src" / "lib.rs").write_text("fn b() {}", encoding="utf-8")
-    assert fi.sources_sha256(tmp_path) != before
 
 
 def test_spot_bound_is_the_sensitivity_with_the_error_budget_as_floor():
