@@ -435,7 +435,7 @@ pub unsafe fn invoke_typed(
         }
     }
     let (a, n) = (api, vrs.len());
-    // SAFETY (all arms): arrays of the lengths passed; the string, binary and clock calls pass
+    // SAFETY: (all arms) arrays of the lengths passed; the string, binary and clock calls pass
     // no references (NULL with a count of 0).
     unsafe {
         match ty {
