@@ -17,11 +17,6 @@ import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 SKIP_DIRS = {"target", "node_modules"}  # and every hidden directory (.git, .venv, caches)
-# Link targets that another branch adds (ARCHITECTURE.md: issue 11, item 4). A
-# link to one of them may dangle until that branch is merged; once the target
-# exists, test_pending_targets_are_still_missing asks to remove it from here.
-PENDING: set[str] = set()
-
 FENCE = re.compile(r"^(```|~~~).*?^\1[ \t]*$", re.M | re.S)
 CODE_SPAN = re.compile(r"`[^`\n]*`")
 INLINE = re.compile(r"!?\[(?:[^\]\\]|\\.)*\]\(\s*<?([^)\s>]+)>?(?:\s+\"[^\"]*\")?\s*\)")
@@ -84,8 +79,6 @@ def broken_links(path: pathlib.Path) -> list[str]:
         file_part, _, fragment = target.partition("#")
         dest = (path.parent / unquote(file_part)).resolve() if file_part else path
         if file_part and not dest.exists():
-            if dest.is_relative_to(ROOT) and str(dest.relative_to(ROOT)) in PENDING:
-                continue
             problems.append(f"{target}: {dest} does not exist")
         elif fragment and dest.suffix == ".md" and unquote(fragment) not in anchors(dest):
             problems.append(f"{target}: no heading with the anchor #{fragment} in {dest.name}")
@@ -100,7 +93,7 @@ def missing_paths(text: str) -> list[str]:
         first = words[0].split("::")[0] if words else ""
         if not (first.startswith(REPO_TOP) or first in REPO_FILES) or first.startswith(GENERATED):
             continue
-        if first not in PENDING and not glob.glob(str(ROOT / first)):
+        if not glob.glob(str(ROOT / first)):
             missing.append(first)
     return missing
 
@@ -125,11 +118,6 @@ def test_relative_links_resolve(path):
 def test_the_documentation_is_found():
     names = {str(p.relative_to(ROOT)) for p in markdown_files()}
     assert {"README.md", "docs/model.md", "docs/verification/README.md"} <= names
-
-
-def test_pending_targets_are_still_missing():
-    arrived = sorted(t for t in PENDING if (ROOT / t).exists())
-    assert not arrived, f"{arrived} exist now: remove them from PENDING in {pathlib.Path(__file__).name}"
 
 
 def test_the_checker_sees_a_broken_link_and_a_missing_anchor(tmp_path):
