@@ -43,7 +43,9 @@ fn paper_0_055_m_flips_at_3_76_to_3_78_hz_holds_at_3_76_only() {
 #[test]
 fn paper_1033_n_flips_for_0_1_to_2_6_hz_holds_at_its_ends() {
     // Paper: at 1033 N |φ| > 90° for 0.1-2.6 Hz. Measured on the 0.1 Hz grid:
-    // exactly 0.1-2.6 Hz flip; 2.7 Hz peaks at 76.9°.
+    // exactly 0.1-2.6 Hz flip; 2.7 Hz peaks at 76.9°. The segments' rest length
+    // is then 4 mm of their 129 mm (the value is accepted).
+    assert!(Parameters { f_pre_paper: 1033.0, ..Parameters::default() }.check().is_ok());
     for f in [0.1, 1.3, 2.6] {
         assert!(flips(0.0, 1033.0, f), "{f} Hz does not flip");
     }

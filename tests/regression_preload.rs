@@ -13,7 +13,6 @@
 //! make the pendulum pass 90° at the quoted 661–1099 N.
 
 mod paper_runs;
-use fibre_pendulum::physics::parameters::Parameters;
 use paper_runs::{flips, peak};
 
 #[test]
@@ -24,29 +23,14 @@ fn regression_quoted_1099_n_flips_the_pendulum_at_every_frequency() {
     // 11 694 N: each segment would be shortened by 0.133 m, more than its
     // 0.129 m, so the FMU rejects the value; the law of eq. 2 continued to a
     // negative rest length (what the paper's model must have used) is run here
-    // through the library directly.
-    let p = Parameters { f_pre_paper: 1099.0, ..Parameters::default() };
-    assert!(p.check().unwrap_err().contains("zero or negative length"));
+    // through the library directly (that the FMU refuses the value:
+    // tests/paper_claims.rs).
     for f in [0.1, 2.0, 5.0, 40.0, 200.0] {
         assert!(flips(0.0, 1099.0, f), "f = {f} Hz");
     }
     // A physical tension of 1099 N keeps it upright (peak 24.8 deg at 6.5 Hz).
     for f in [0.5, 3.83, 6.5] {
         assert!(!flips(1099.0, 0.0, f), "f = {f} Hz");
-    }
-}
-
-#[test]
-fn regression_quoted_1033_n_flips_only_at_low_frequencies() {
-    // Paper: at 1 033 N beyond 90 degrees for 0.1-2.6 Hz. Measured: flips
-    // at 0.1, 0.27 and on a 0.5 Hz grid at 0.5-2.5 Hz; 50 deg at 3 Hz. The
-    // segments' rest length is then 4 mm of their 129 mm.
-    assert!(Parameters { f_pre_paper: 1033.0, ..Parameters::default() }.check().is_ok());
-    for f in [0.1, 0.5, 1.5, 2.5] {
-        assert!(flips(0.0, 1033.0, f), "f = {f} Hz");
-    }
-    for f in [3.0, 5.0] {
-        assert!(!flips(0.0, 1033.0, f), "f = {f} Hz");
     }
 }
 
