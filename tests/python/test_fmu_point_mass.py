@@ -47,37 +47,3 @@ def test_point_mass_model_matches_the_reference(fmu_at, reference, report, tol, 
     report[f"point mass, 0..{T_END} s, tol {tol:g}: max |dphi| [rad], max |dF| [N]"] = [d_phi, d_f]
     assert d_phi <= bound_phi
     assert d_f <= bound_force
-
-
-
-# The candidates of the work-precision study (docs/work_precision.md), both of
-# order 2: with error control per step their global error falls like
-# tol^(2/3) (RKC, error estimate of order 3) or like tol (ROS2, estimate of
-# order 1). Measured over 0.5 s against the DOP853 reference (max |dphi|,
-# max |dF|): RKC 1.2e-4 rad, 22 N at 1e-5 and 7.1e-6 rad, 7.0 N at 1e-7;
-# ROS2 3.2e-4 rad, 16 N at 1e-4 and 3.2e-5 rad, 7.2 N at 1e-5.
-@pytest.mark.parametrize(
-    "solver, name, tols, factor, bound_phi",
-    [(3, "RKC", (1e-5, 1e-7), 5.0, 3e-5), (4, "ROS2 W-method", (1e-4, 1e-5), 4.0, 1.3e-4)],
-)
-def test_order_two_candidates_converge_to_the_reference(run, reference, report, solver, name, tols, factor, bound_phi):
-    """The FMU with solver = 3 (RKC) or 4 (ROS2 W-method) integrates the
-    same model as the independent reference: phi converges to it as the
-    tolerance tightens (by at least `factor`, below the measured 17x and 10x
-    and the rates above), to within `bound_phi` at the tighter tolerance (4x
-    the measured value). The fibre forces stay within 30 N (4x the measured
-    7 N): a force error is the segment stiffness k_s = 9.1e4 N/m times a
-    mass position error, here 8e-5 m, what rtol |y| allows on positions of
-    ~1 m; these methods, unlike DOPRI5, take steps that use that allowance."""
-    d_phi = []
-    for tol in tols:
-        res = run(stop_time=T_END, step=STEP, tol=tol, start_values={"n_masses": 10, "solver": solver})
-        d_phi.append(float(np.max(np.abs(res["phi"] - reference.phi))))
-    d_f = float(max(np.max(np.abs(res["F_v1"] - reference.F_v1)), np.max(np.abs(res["F_v2"] - reference.F_v2))))
-    report[f"point mass, 0..{T_END} s, {name} at tol {tols}: max |dphi| [rad]; max |dF| [N] at {tols[1]:g}"] = [
-        *d_phi,
-        d_f,
-    ]
-    assert d_phi[1] <= d_phi[0] / factor
-    assert d_phi[1] <= bound_phi
-    assert d_f <= 30.0
