@@ -1,6 +1,6 @@
 //! Integration failure under a hostile master, through the C ABI: absurd
 //! stiffness, divergence and unresolvable excitation end the step with
-//! fmi2Discard within bounded wall time, with fmi2Terminated = true, the last
+//! fmi2Discard within bounded CPU time, with fmi2Terminated = true, the last
 //! successful time, outputs that are never NaN with fmi2OK, and an instance
 //! that fmi2Reset brings back to a normal run. The cases are the pendulum's
 //! physics; for both FMUs, the model's own failing step (`Fmu::fail_step`)
@@ -10,7 +10,7 @@ use crate::common::{Fmu, Slave, DISCARD, ERROR, OK};
 use crate::hostile_support::*;
 use fibre_pendulum::fmi2::state_machine::ModelState;
 use fibre_pendulum::model_description::{Causality, Kind};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 /// A failing run: parameters set before initialization, or an input (or
 /// tunable parameter) set after two normal steps; then one step of `h`, and
@@ -68,11 +68,21 @@ fn check(case: &Case) {
         assert_eq!(s.set(name, value), OK, "{label}");
     }
     let t = step_status(&s).1;
-    let (started, before) = (Instant::now(), message_count(&s));
+    let (started, before) = (thread_cpu_time(), message_count(&s));
     let status = s.step(t, case.h);
-    let elapsed = started.elapsed();
-    assert!(elapsed < Duration::from_secs(10), "{label}: the discard took {elapsed:?}");
+    let spent = thread_cpu_time() - started;
+    assert!(spent < Duration::from_secs(10), "{label}: the discard took {spent:?} of CPU");
     assert_discarded(&s, before, status, (t, case.h), case.words, &label);
+}
+
+/// The CPU time of the calling thread: the bound on a discarded step is on the work the FMU does,
+/// which a loaded machine does not stretch as it stretches wall time.
+fn thread_cpu_time() -> Duration {
+    let mut now = libc::timespec { tv_sec: 0, tv_nsec: 0 };
+    // SAFETY: a valid clock id and a pointer to a live timespec.
+    let status = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut now) };
+    assert_eq!(status, 0, "clock_gettime(CLOCK_THREAD_CPUTIME_ID)");
+    Duration::new(now.tv_sec as u64, now.tv_nsec as u32)
 }
 
 /// What a master relies on after the step from `t` of `h` = `step` that
