@@ -165,15 +165,11 @@ def once_per_run(tmp_path_factory, name: str, compute):
 @pytest.fixture(scope="session")
 def point_mass_reference(tmp_path_factory):
     """The paper's point-mass case (reference_point_mass.Params()) over 0-0.5 s on
-    the 1 ms grid, DOP853 at rtol 1e-10 (dense output): ~1-2 min, so computed once
-    for test_fmu_point_mass and test_cross_check."""
-    import reference_point_mass as rpm
+    the 1 ms grid, DOP853 at rtol 1e-10 (dense output): stored with its provenance
+    (reference_data.py), computed (1-2 min, once per run) only when that is stale."""
+    import reference_data
 
-    return once_per_run(
-        tmp_path_factory,
-        "point_mass_reference",
-        lambda: rpm.simulate(np.linspace(0.0, 0.5, 501), method="DOP853", rtol=1e-10, atol=1e-12),
-    )
+    return once_per_run(tmp_path_factory, "point_mass_reference", reference_data.load)
 
 
 @pytest.fixture(scope="session")
