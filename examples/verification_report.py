@@ -1169,10 +1169,13 @@ def data_sha256(data_dir: Path) -> str:
     return h.hexdigest()
 
 
-def spot_rerun(data_dir: Path, fmu: Path) -> dict:
-    """Run the spot re-run with ``fmu``; the result as stored by ``--spot``."""
-    outcomes: list = ps.rerun(spots(RecordingData(data_dir)), fmu, PROFILE.stop_time)
-    outcomes += ps.rerun_measurements(pm.load(data_dir), fmu, pm)
+def spot_rerun(data_dir: Path, fmu: Path, points: int | None = None) -> dict:
+    """Run the spot re-run with ``fmu``; the result as stored by ``--spot``.
+    ``points``: only the first ``points`` spot points and no measurements, a
+    check of the re-run's machinery in seconds, not of the data."""
+    outcomes: list = ps.rerun(spots(RecordingData(data_dir))[:points], fmu, PROFILE.stop_time)
+    if points is None:
+        outcomes += ps.rerun_measurements(pm.load(data_dir), fmu, pm)
     return {
         "fmu": fmu_identity.identity(fmu),
         "data_sha256": data_sha256(data_dir),
@@ -1180,12 +1183,13 @@ def spot_rerun(data_dir: Path, fmu: Path) -> dict:
     }
 
 
-def check_provenance(data_dir: Path, fmu: Path, cache: Path) -> int:
+def check_provenance(data_dir: Path, fmu: Path, cache: Path, points: int | None = None) -> int:
     """0 if the data were made by an FMU with the results of ``fmu`` (equal
     results fingerprints), or if the spot re-run with ``fmu`` reproduces
     them; else 1.  The spot result is taken from ``data_dir`` (``--spot``)
     or ``cache`` when it was made on the same data by an FMU with the
-    results of ``fmu``, else computed (and cached)."""
+    results of ``fmu``, else computed (and cached; ``points``: see
+    ``spot_rerun``)."""
     if not fmu.is_file():
         print(
             f"{PROG}: {fmu} is missing: build it (cargo run --release -p fmu-build) so that --check can tell "
@@ -1212,7 +1216,7 @@ def check_provenance(data_dir: Path, fmu: Path, cache: Path) -> int:
             break
     if result is None:
         print(f"{PROG}: spot re-run with {fmu}", file=sys.stderr)
-        result = spot_rerun(data_dir, fmu)
+        result = spot_rerun(data_dir, fmu, points)
         ps.store_result(result, cache.parent, cache.name)
     for o in result["outcomes"]:
         print("  " + o["line"], file=sys.stderr)

@@ -137,9 +137,11 @@ def test_results_fingerprint_sees_a_changed_result(tmp_path, fmu_path, monkeypat
 
 def test_data_of_other_results_pass_by_a_spot_rerun_that_is_then_cached(tmp_path, fmu_path):
     """Data made by an FMU with other results (its results fingerprint
-    differs in one case): --check re-runs the spot points (~1 min), which
-    reproduce the committed data, stores the outcome, and the next check
-    reads it."""
+    differs in one case): --check re-runs spot points (here the first three:
+    the machinery; the whole re-run, ~1 min, is what
+    test_committed_data_are_the_current_fmus_or_reproduced_by_it does when the
+    FMU's results change), which reproduce the committed data, stores the
+    outcome, and the next check reads it."""
     import json
 
     vr, fi = load("verification_report"), load("fmu_identity")
@@ -152,10 +154,10 @@ def test_data_of_other_results_pass_by_a_spot_rerun_that_is_then_cached(tmp_path
     }
     data = _committed_data_made_by(tmp_path, other_results)
     cache = tmp_path / "spot_cache.json"
-    assert vr.check_provenance(data, fmu_path, cache) == 0
+    assert vr.check_provenance(data, fmu_path, cache, points=3) == 0
     stored = json.loads(cache.read_text(encoding="utf-8"))
     assert stored["fmu"]["results_sha256"] == current["results_sha256"]
-    assert len(stored["outcomes"]) >= 20 and all(o["ok"] is True for o in stored["outcomes"])
+    assert len(stored["outcomes"]) == 3 and all(o["ok"] is True for o in stored["outcomes"])
     cache.write_text(cache.read_text(encoding="utf-8").replace('"ok": true', '"ok": false', 1), encoding="utf-8")
     assert vr.check_provenance(data, fmu_path, cache) == 1, "the stored outcome is read, not re-run"
 
