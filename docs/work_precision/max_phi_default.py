@@ -1,6 +1,6 @@
 """Max phi of the default case (10 s, 1 ms samples): the FMU at its default tolerance, and
 DOPRI5 and Rodas4 at 1e-8. Run from the repository root with .venv/bin/python; the recorded
-result: max_phi_default.md."""
+result: docs/measurements/max-phi-default.md."""
 import time, numpy as np
 from fmpy import simulate_fmu
 fmu = "target/fmu/FibrePendulum.fmu"  # cargo run --release -p fmu-build
