@@ -39,9 +39,10 @@ impl Method {
     /// eigenvalue magnitude of the chain: `4 b_s/m_p` for the overdamped
     /// axial mode of the segments (damping `b_s = (n+1) b_v`, masses
     /// `m_p = m_v/n`), or `2 sqrt(k_s/m_p)` for an undamped one. Rodas4's
-    /// step follows the tolerance. Measured crossover (default case, 10 s):
-    /// n = 16 at tol 1e-4 (`λ ≈ 2.5e5 s⁻¹`), 25 at 1e-5, 45 at 1e-6, i.e. a
-    /// threshold growing like `tol^−0.45`.
+    /// step follows the tolerance. The threshold, 2.5e5 s⁻¹ at tol 1e-4 and
+    /// growing like `tol^−0.45`, takes Rodas4 for steel fibres from n = 16 at
+    /// tol 1e-4, 28 at 1e-5 and 46 at 1e-6; the cost of both methods against n
+    /// is measured in docs/work_precision.md.
     pub fn resolve(self, p: &Parameters, tolerance: f64) -> Method {
         if self != Method::Automatic {
             return self;
