@@ -19,7 +19,11 @@
 
 pub mod instance;
 pub mod model_description;
-pub mod model_structure;
+/// What the unknowns of `ModelStructure` depend on (`fibre-pendulum-structure`, the crate the
+/// build script shares).
+pub mod model_structure {
+    pub use fibre_pendulum_structure::chains::*;
+}
 pub mod outputs;
 pub mod physics;
 pub mod simd;

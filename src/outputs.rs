@@ -2,12 +2,10 @@
 //! `h(t, y, x, ψ)` of time, state and inputs, over any [`Scalar`]: on `f64`
 //! it gives the values `fmi2GetReal` returns, on duals their derivatives
 //! (`crate::simulation::derivatives`). What each output is and depends on
-//! is declared in [`declaration`], which `build.rs` includes for
-//! `ModelStructure`.
+//! is declared in [`Output`] (`fibre-pendulum-structure`, which `build.rs` shares for
+//! `ModelStructure`).
 
-mod declaration;
-
-pub use declaration::Output;
+pub use fibre_pendulum_structure::Output;
 
 use crate::model_description::{Causality, Kind, VARIABLES};
 use crate::physics::excitation::Anchors;

@@ -12,11 +12,10 @@ fn variable(name: &str, start: &str) -> fmi_codegen::Variable {
     fmi_codegen::Variable { name: name.into(), start: Some(start.into()), ..Default::default() }
 }
 
-const XML: &str = include_str!("../modelDescription/modelDescription.xml");
-
 #[test]
 fn reads_the_geometry_of_the_model_description() {
-    let variables = fmi_codegen::parse(XML).variables;
+    // The FMI 2.0 description the build script generates (and draws the icon from).
+    let variables = fmi_codegen::parse(fibre_pendulum::model_description::XML).variables;
     let geometry = icon::geometry(&variables).unwrap();
     assert_eq!(geometry, Geometry { a: 1.2, d: 0.75, l: 1.0, n_masses: 10 });
     let d_beyond_l: Vec<_> = variables

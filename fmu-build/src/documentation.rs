@@ -368,7 +368,9 @@ fn base64(bytes: &[u8]) -> String {
 mod tests {
     use super::*;
 
-    const MODEL: &str = include_str!("../../modelDescription/modelDescription.xml");
+    /// A model description of the workspace (the controller's: an FMI 2.0 source as it is
+    /// packaged; the pendulum's source is not itself a model description).
+    const MODEL: &str = include_str!("../../examples/pd_controller/modelDescription.xml");
 
     fn project() -> Description {
         Description::parse(MODEL).unwrap()
@@ -386,7 +388,7 @@ mod tests {
     #[test]
     fn the_page_lists_every_variable_of_the_xml() {
         let names = names_in_xml();
-        assert!(names.len() >= 72, "{} variables", names.len());
+        assert!(names.len() >= 6, "{} variables", names.len());
         let description = project();
         let parsed: Vec<_> = description.variables.iter().map(|v| v.name.clone()).collect();
         assert_eq!(parsed, names);
@@ -402,10 +404,9 @@ mod tests {
         }
         assert_eq!(html.matches("<tr id=\"var-").count(), names.len());
         // Units, start values, bounds and descriptions come along.
-        assert!(html.contains("<td>kg.m2</td><td>3.288</td><td>0</td><td></td>"));
-        assert!(html.contains("<td>10</td><td>0</td><td>50</td>"));
+        assert!(html.contains("<td>m</td><td>0.05</td><td>0</td><td></td>"));
         assert!(html.contains("rad (display deg)"));
-        assert!(html.contains("(d &lt;= l)"), "descriptions are unescaped, then escaped again");
+        assert!(html.contains("|x| &lt;= x_max"), "descriptions are unescaped, then escaped again");
     }
 
     const PROSE: Prose = Prose {
@@ -419,11 +420,11 @@ mod tests {
         let name = get(&project().model, "modelName").unwrap().to_owned();
         let guid = get(&project().model, "guid").unwrap().to_owned();
         for needle in [
-            format!("<title>{name}: FMI 2.0 FMU (Model Exchange and Co-Simulation)</title>"),
+            format!("<title>{name}: FMI 2.0 FMU (Co-Simulation)</title>"),
             "<section id=\"system\">\n<p>What it is.</p>\n</section>\n<section id=\"variables\">"
                 .into(),
             "</section>\n<section id=\"citation\"><p>Cite it.</p></section>\n<footer>".into(),
-            "<tr><th>stopTime</th><td>10 s</td></tr>".into(),
+            "<tr><th>stopTime</th><td>2 s</td></tr>".into(),
             "<tr><th>tolerance</th><td>1e-4</td></tr>".into(),
             "<tr><th>canHandleVariableCommunicationStepSize</th><td>true</td></tr>".into(),
             "<tr><th>canRunAsynchronuously</th><td>false</td></tr>".into(),

@@ -164,7 +164,9 @@ fn required(element: &BytesStart, name: &str) -> Result<String> {
 mod tests {
     use super::*;
 
-    const MODEL: &str = include_str!("../../modelDescription/modelDescription.xml");
+    /// A model description of the workspace (the controller's: an FMI 2.0 source as it is
+    /// packaged; the pendulum's source is not itself a model description).
+    const MODEL: &str = include_str!("../../examples/pd_controller/modelDescription.xml");
 
     fn minimal(experiment: &str, variables: &str) -> String {
         format!(
@@ -184,7 +186,7 @@ mod tests {
         };
         assert_eq!(md.guid, attribute("guid"));
         assert_eq!(md.model_identifier, attribute("modelIdentifier"));
-        let expected = Experiment { start: 0.0, stop: 10.0, tolerance: 1e-4, step: 1e-3 };
+        let expected = Experiment { start: 0.0, stop: 2.0, tolerance: 1e-4, step: 1e-3 };
         assert_eq!(md.experiment, expected);
         assert_eq!(md.log_categories.len(), MODEL.matches("<Category ").count());
         assert!(md.log_categories.iter().any(|c| c == "logCalls"));

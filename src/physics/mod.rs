@@ -5,7 +5,8 @@ pub mod chain;
 mod chain_avx2;
 pub mod excitation;
 pub mod fibre;
-pub mod fibre_grid;
+/// The fibre points' grid, shared with the build script (`fibre-pendulum-structure`).
+pub use fibre_pendulum_structure::fibre_grid;
 pub mod jacobian;
 pub mod model;
 pub mod parameters;

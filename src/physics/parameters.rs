@@ -1,6 +1,8 @@
 //! Model parameters, their validation and the quantities derived from them.
 
-pub mod calculated;
+/// The calculated parameters' declared dependencies (`fibre-pendulum-structure`, which the
+/// build script shares).
+pub use fibre_pendulum_structure::calculated;
 
 use crate::model_description::vr;
 use crate::values::Values;

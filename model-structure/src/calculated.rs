@@ -1,7 +1,6 @@
 //! The calculated parameters with the parameters their formulas read
-//! ([`super::Parameters`]: `l_eq`, `l_v0`, `f_natural`, `f_static`), for
-//! `ModelStructure/InitialUnknowns`. Plain data: `build.rs` includes this
-//! file (see `crate::model_structure`).
+//! (`fibre_pendulum::physics::Parameters`: `l_eq`, `l_v0`, `f_natural`, `f_static`), for
+//! `ModelStructure/InitialUnknowns` (see [`crate::chains`]).
 
 /// `(calculated parameter, the parameters it depends on)`.
 pub const CALCULATED_PARAMETERS: &[(&str, &[&str])] = &[

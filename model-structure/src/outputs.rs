@@ -1,10 +1,9 @@
 //! What each output is and what it depends on: the declaration beside the
 //! formulas of `src/outputs.rs`, which evaluate each [`Output`] (a match the
 //! compiler checks for exhaustiveness, so a new kind of output needs both).
-//! Plain Rust over [`crate::model_structure`] only: `build.rs` includes this
-//! file to write `ModelStructure` (see there).
+//! `build.rs` writes `ModelStructure` from it (see [`crate::chains`]).
 
-use crate::model_structure::{Chains, Var};
+use crate::chains::{Chains, Var};
 
 /// What an output is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -17,7 +16,7 @@ pub enum Output {
     Length(usize),
     /// `x_B`, `x_C`.
     AnchorX(usize),
-    /// `fibre<f>.<x|y>[i]`: point `i` of the fibre's grid (`src/physics/fibre_grid.rs`).
+    /// `fibre<f>.<x|y>[i]`: point `i` of the fibre's grid ([`crate::fibre_grid`]).
     Point {
         fibre: usize,
         axis: usize,
@@ -26,8 +25,9 @@ pub enum Output {
 }
 
 impl Output {
-    /// The output variable `name`, if it is one this module declares.
-    pub fn of(name: &str) -> Option<Self> {
+    /// The scalar output `name` of the interface source, if it is one this module declares
+    /// (the build script takes the fibre points from the source's grids, [`Output::Point`]).
+    pub fn named(name: &str) -> Option<Self> {
         Some(match name {
             "phi" => Output::Phi,
             "omega" => Output::Omega,
@@ -37,13 +37,20 @@ impl Output {
             "l_v2" => Output::Length(1),
             "x_B" => Output::AnchorX(0),
             "x_C" => Output::AnchorX(1),
-            _ => {
-                let (fibre, rest) = name.strip_prefix("fibre")?.split_once('.')?;
-                let (axis, index) = rest.split_once('[')?;
-                let axis = ["x", "y"].iter().position(|a| *a == axis)?;
-                let i = index.strip_suffix(']')?.parse().ok()?;
-                Output::Point { fibre: fibre.parse::<usize>().ok()?.checked_sub(1)?, axis, i }
-            }
+            _ => return None,
+        })
+    }
+
+    /// The output variable `name` of the FMI 2.0 description, if it is one this module
+    /// declares: a [`Self::named`] one or a fibre point `fibre<f>.<x|y>[i]` (the library's
+    /// tables of the flattened description).
+    pub fn of(name: &str) -> Option<Self> {
+        Self::named(name).or_else(|| {
+            let (fibre, rest) = name.strip_prefix("fibre")?.split_once('.')?;
+            let (axis, index) = rest.split_once('[')?;
+            let axis = ["x", "y"].iter().position(|a| *a == axis)?;
+            let i = index.strip_suffix(']')?.parse().ok()?;
+            Some(Output::Point { fibre: fibre.parse::<usize>().ok()?.checked_sub(1)?, axis, i })
         })
     }
 

@@ -9,24 +9,19 @@
 //!   ([`crate::outputs::Output::reads`], beside its formula in
 //!   `src/outputs.rs`);
 //! - a calculated parameter declares the parameters its formula reads
-//!   (`src/physics/parameters/calculated.rs`, beside the formulas);
+//!   ([`crate::calculated`], beside the formulas of `src/physics/parameters.rs`);
 //! - what a node, a segment, a state derivative and an initial state depend
 //!   on is the physics' structure, the code of this module.
 //!
-//! This file and those declarations are plain Rust without `use` of the
-//! library's other modules but the fibre points' grid
-//! (`crate::physics::fibre_grid`, which `build.rs` provides at the same path): `build.rs` includes them (`#[path]`) and writes
-//! `ModelStructure` from them, and the library exports them, so that
-//! `tests/fmi2/model_structure.rs` checks them, for any `n`, against the model's
-//! own partial derivatives. A table in the XML (hand-written indices) or a
-//! data file would need a parser and could not be checked for other `n`.
+//! `build.rs` writes `ModelStructure` from them (`build/interface.rs`), and the library
+//! re-exports them as `fibre_pendulum::model_structure`.
 
-use crate::physics::fibre_grid;
+use crate::fibre_grid;
 
 /// A variable an unknown depends on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Var {
-    /// A variable of `modelDescription/modelDescription.xml` by name: the
+    /// A scalar variable of `modelDescription/modelDescription.xml` by name: the
     /// states `phi`, `omega`, the inputs `x`, `psi`, a parameter.
     Named(&'static str),
     /// State `k` of `[x, y, v_x, v_y]` of mass `j` (1..=n) of fibre `fibre`

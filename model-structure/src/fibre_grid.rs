@@ -1,8 +1,8 @@
 //! The points along a fibre that the outputs `fibre<f>.<x|y>[i]` show: the
 //! fraction `i/INTERVALS` of the fibre's `n + 1` segments from D, on a node
-//! or between two. Plain Rust without `use`: `src/model_structure.rs`
-//! includes this file too, for the dependencies of those outputs, so the
-//! grid is defined once for the values and their declaration.
+//! or between two. [`crate::chains`] uses it for the dependencies of those outputs and
+//! the library (`physics::model`) for their values, so the grid is defined once for the
+//! values and their declaration.
 
 /// Intervals of the grid: its points `i = 1..=10` are the ten point masses
 /// of the default build (n = 10).
