@@ -8,8 +8,8 @@
 //! | icon (optional, PNG) | `$OUT_DIR/fmu/icon.png` | `fmu/icon.png` |
 //! | documentation prose (optional) | | `fmu/model.html`, `fmu/citation.html` |
 //!
-//! `documentation/index.html` is written when the package has `fmu/model.html`
-//! ([`crate::documentation`]).
+//! `documentation/index.html` is written when the package has `fmu/model.html`, for each FMU
+//! from its own model description ([`crate::documentation`]).
 
 use crate::error::{Context, Error, Result};
 use std::path::{Path, PathBuf};

@@ -1,7 +1,10 @@
 //! The FMU's documentation (`documentation/index.html`), generated from the same
-//! modelDescription.xml that is packaged, so it cannot drift from it. The prose that is not in
-//! the XML (what the model is, how to cite it) comes from the model package's assets
-//! (`fmu/model.html`, `fmu/citation.html`: [`Prose`]).
+//! modelDescription.xml that is packaged (FMI 2.0 or FMI 3.0: each FMU's page describes its own
+//! version's variables, value references, arrays and capabilities), so it cannot drift from it.
+//! The prose that is not in the XML (what the model is, how to cite it) comes from the model
+//! package's assets (`fmu/model.html`, `fmu/citation.html`: [`Prose`]); a part of it that
+//! holds for one version only is marked `<fmi2>...</fmi2>` or `<fmi3>...</fmi3>`
+//! ([`for_version`]).
 
 use crate::error::{Context, Error, Result};
 use quick_xml::events::{BytesStart, Event};
@@ -23,6 +26,8 @@ type Attributes = Vec<(String, String)>;
 /// Everything of the model description that the documentation shows.
 #[derive(Debug, Default)]
 pub struct Description {
+    /// `fmiVersion`: `2.0` or `3.0`.
+    version: String,
     model: Attributes,
     co_simulation: Attributes,
     model_exchange: bool,
@@ -38,7 +43,8 @@ struct Unit {
     display: Vec<String>,
 }
 
-/// One ScalarVariable with the attributes of its type element.
+/// One variable (an FMI 2.0 ScalarVariable with the attributes of its type element, an FMI 3.0
+/// variable element with its own).
 #[derive(Debug, Default)]
 pub struct Variable {
     pub name: String,
@@ -46,10 +52,36 @@ pub struct Variable {
     causality: String,
     variability: String,
     description: String,
-    /// Real, Integer, Boolean, String or Enumeration.
+    /// Real, Integer, Boolean, String or Enumeration; FMI 3.0: Float64, Int32, UInt64, ...
     kind: String,
     typed: Attributes,
+    /// FMI 3.0 `Dimension`s: the value reference of a structural parameter or a fixed size.
+    dimensions: Vec<Dimension>,
 }
+
+#[derive(Debug)]
+enum Dimension {
+    Reference(String),
+    Start(String),
+}
+
+/// The FMI 3.0 variable elements.
+const FMI3_TYPES: [&[u8]; 14] = [
+    b"Float32",
+    b"Float64",
+    b"Int8",
+    b"UInt8",
+    b"Int16",
+    b"UInt16",
+    b"Int32",
+    b"UInt32",
+    b"Int64",
+    b"UInt64",
+    b"Boolean",
+    b"String",
+    b"Binary",
+    b"Enumeration",
+];
 
 fn attributes(element: &BytesStart) -> Result<Attributes> {
     let tag = String::from_utf8_lossy(element.local_name().as_ref()).into_owned();
@@ -89,12 +121,22 @@ impl Description {
                     in_variable = false;
                     continue;
                 }
+                Event::End(e)
+                    if description.version == "3.0"
+                        && FMI3_TYPES.contains(&e.local_name().as_ref()) =>
+                {
+                    in_variable = false;
+                    continue;
+                }
                 Event::Eof => break,
                 _ => continue,
             };
             let tag = element.local_name();
             match tag.as_ref() {
-                b"fmiModelDescription" => description.model = attributes(element)?,
+                b"fmiModelDescription" => {
+                    description.model = attributes(element)?;
+                    description.version = description.model("fmiVersion").to_owned();
+                }
                 b"CoSimulation" => description.co_simulation = attributes(element)?,
                 b"ModelExchange" => description.model_exchange = true,
                 b"DefaultExperiment" => description.experiment = attributes(element)?,
@@ -129,6 +171,42 @@ impl Description {
                         ..Variable::default()
                     });
                     in_variable = matches!(event, Event::Start(_));
+                }
+                kind if description.version == "3.0" && FMI3_TYPES.contains(&kind) => {
+                    if in_variable {
+                        continue; // the start of a Binary or String variable
+                    }
+                    let a = attributes(element)?;
+                    let text = |name, default: &str| get(&a, name).unwrap_or(default).to_owned();
+                    let own = ["name", "valueReference", "causality", "variability", "description"];
+                    description.variables.push(Variable {
+                        name: get(&a, "name")
+                            .ok_or_else(|| Error::new("a variable lacks a name"))?
+                            .to_owned(),
+                        value_reference: text("valueReference", ""),
+                        causality: text("causality", "local"),
+                        variability: text("variability", "continuous"),
+                        description: text("description", ""),
+                        kind: String::from_utf8_lossy(kind).into_owned(),
+                        typed: a
+                            .iter()
+                            .filter(|(k, _)| !own.contains(&k.as_str()))
+                            .cloned()
+                            .collect(),
+                        dimensions: Vec::new(),
+                    });
+                    in_variable = matches!(event, Event::Start(_));
+                }
+                b"Dimension" if in_variable => {
+                    let a = attributes(element)?;
+                    let dimension = match (get(&a, "valueReference"), get(&a, "start")) {
+                        (Some(vr), _) => Dimension::Reference(vr.to_owned()),
+                        (None, Some(start)) => Dimension::Start(start.to_owned()),
+                        (None, None) => return Err(Error::new("a Dimension without a size")),
+                    };
+                    if let Some(variable) = description.variables.last_mut() {
+                        variable.dimensions.push(dimension);
+                    }
                 }
                 kind @ (b"Real" | b"Integer" | b"Boolean" | b"String" | b"Enumeration")
                     if in_variable =>
@@ -172,18 +250,19 @@ impl Description {
             w,
             "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n\
              <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"/>\n\
-             <title>{name}: FMI 2.0 FMU ({kinds})</title>\n<style>{STYLE}</style>\n\
+             <title>{name}: FMI {} FMU ({kinds})</title>\n<style>{STYLE}</style>\n\
              </head>\n<body>\n<header>\n{icon}<h1>{name}</h1>\n<p class=\"lead\">{}</p>\n\
              </header>\n",
+            escape(&self.version),
             escape(self.model("description")),
         );
         self.write_identity(w);
-        w.push_str(without_leading_comment(prose.model));
+        w.push_str(&for_version(without_leading_comment(prose.model), &self.version));
         self.write_variables(w);
         self.write_units(w);
         self.write_experiment(w);
         self.write_capabilities(w);
-        w.push_str(without_leading_comment(prose.citation));
+        w.push_str(&for_version(without_leading_comment(prose.citation), &self.version));
         let _ = write!(
             w,
             "<footer>Generated by {} from modelDescription.xml.</footer>\n</body>\n</html>\n",
@@ -194,17 +273,19 @@ impl Description {
 
     fn write_identity(&self, w: &mut String) {
         w.push_str("<section id=\"identity\">\n<h2>Identity</h2>\n<table class=\"pairs\">\n");
-        for key in ["fmiVersion", "version", "guid", "author", "license", "generationTool"] {
+        let keys = ["fmiVersion", "version", "guid", "instantiationToken", "author", "license"];
+        for key in keys.into_iter().chain(["generationTool"]) {
             if let Some(value) = get(&self.model, key) {
                 let _ =
                     writeln!(w, "<tr><th>{key}</th><td><code>{}</code></td></tr>", escape(value));
             }
         }
         if let Some(id) = get(&self.co_simulation, "modelIdentifier") {
+            let folder = if self.version == "3.0" { "x86_64-linux" } else { "linux64" };
             let _ = writeln!(
                 w,
                 "<tr><th>modelIdentifier</th><td><code>{}</code> (binary \
-                 <code>binaries/linux64/{0}.so</code>)</td></tr>",
+                 <code>binaries/{folder}/{0}.so</code>)</td></tr>",
                 escape(id)
             );
         }
@@ -212,10 +293,18 @@ impl Description {
     }
 
     fn write_variables(&self, w: &mut String) {
+        let what = if self.version == "3.0" {
+            "variables of the model description, in its order (ModelStructure refers to them by \
+             value reference, vr). An array's type gives its dimensions: the structural \
+             parameter that sizes it (its current value; set in Configuration Mode) or a fixed \
+             size; its start, min and max hold for every element"
+        } else {
+            "ScalarVariables of the model description, in its order (index = position, as \
+             ModelStructure counts)"
+        };
         let _ = write!(
             w,
-            "<section id=\"variables\">\n<h2>Variables</h2>\n<p>All {} ScalarVariables of the \
-             model description, in its order (index = position, as ModelStructure counts).</p>\n\
+            "<section id=\"variables\">\n<h2>Variables</h2>\n<p>All {} {what}.</p>\n\
              <div class=\"scroll\"><table class=\"variables\">\n<thead><tr><th>#</th><th>name</th>\
              <th>vr</th><th>causality</th><th>variability</th><th>type</th><th>unit</th>\
              <th>start</th><th>min</th><th>max</th><th>description</th></tr></thead>\n<tbody>\n",
@@ -241,7 +330,7 @@ impl Description {
                 escape(&v.value_reference),
                 escape(&v.causality),
                 escape(&v.variability),
-                escape(&v.kind),
+                self.kind(v),
                 cell("start"),
                 cell("min"),
                 cell("max"),
@@ -249,6 +338,23 @@ impl Description {
             );
         }
         w.push_str("</tbody>\n</table></div>\n</section>\n");
+    }
+
+    /// The type of `v`, with its FMI 3.0 dimensions: `Float64[n_masses]`.
+    fn kind(&self, v: &Variable) -> String {
+        let mut kind = escape(&v.kind);
+        for d in &v.dimensions {
+            let size = match d {
+                Dimension::Start(n) => n.as_str(),
+                Dimension::Reference(vr) => self
+                    .variables
+                    .iter()
+                    .find(|p| p.value_reference == *vr && p.dimensions.is_empty())
+                    .map_or(vr.as_str(), |p| p.name.as_str()),
+            };
+            kind.push_str(&format!("[{}]", escape(size)));
+        }
+        kind
     }
 
     fn write_units(&self, w: &mut String) {
@@ -322,6 +428,37 @@ tbody tr:nth-child(even){background:#f9fafc}
 blockquote{border-left:4px solid #1c4085;margin:0.5rem 0;padding:0.2rem 1rem;background:#f4f6fa}
 footer{margin-top:2rem;color:#5b6475;font-size:0.85rem}
 ";
+
+/// The prose `html` for the FMI `version` of the page: the parts marked
+/// `<fmiN>...</fmiN>` (N = 2, 3) are kept, without the marks, where N is the page's version,
+/// and dropped, with one line break that follows the closing mark, elsewhere.
+pub fn for_version(html: &str, version: &str) -> String {
+    let own = if version == "3.0" { "fmi3" } else { "fmi2" };
+    let mut out = String::with_capacity(html.len());
+    let mut rest = html;
+    while let Some(at) = rest.find("<fmi") {
+        let tag = &rest[at + 1..];
+        let Some(name) = ["fmi2>", "fmi3>"].iter().find(|t| tag.starts_with(**t)) else {
+            out.push_str(&rest[..at + 4]);
+            rest = &rest[at + 4..];
+            continue;
+        };
+        let name = &name[..4];
+        out.push_str(&rest[..at]);
+        let inner_start = at + 2 + name.len();
+        let close = format!("</{name}>");
+        let end = rest[inner_start..].find(&close).map_or(rest.len(), |e| inner_start + e);
+        if name == own {
+            out.push_str(&rest[inner_start..end]);
+            rest = rest.get(end + close.len()..).unwrap_or("");
+        } else {
+            rest = rest.get(end + close.len()..).unwrap_or("");
+            rest = rest.strip_prefix('\n').unwrap_or(rest);
+        }
+    }
+    out.push_str(rest);
+    out
+}
 
 /// The static HTML without its leading comment (a note for whoever edits the file).
 fn without_leading_comment(html: &str) -> &str {
@@ -463,6 +600,47 @@ mod tests {
         for external in ["http:", "https:", "<link", "<script", "@import", "url("] {
             assert!(!html.contains(external), "external resource {external:?}");
         }
+    }
+
+    #[test]
+    fn an_fmi3_page_describes_its_own_version_and_arrays() {
+        let xml = r#"<fmiModelDescription fmiVersion="3.0" modelName="M" instantiationToken="{t}">
+            <CoSimulation modelIdentifier="M" hasEventMode="false"/>
+            <ModelVariables>
+              <UInt64 name="n" valueReference="7" causality="structuralParameter" variability="fixed" start="3"/>
+              <Float64 name="x" valueReference="8" causality="output" unit="m" description="a &lt; b">
+                <Dimension valueReference="7"/>
+              </Float64>
+              <Float64 name="y" valueReference="9"><Dimension start="2"/></Float64>
+            </ModelVariables>
+          </fmiModelDescription>"#;
+        let prose = Prose {
+            model: "<p>a<fmi2>2</fmi2><fmi3>3</fmi3></p>\n<fmi2><p>two</p></fmi2>\n",
+            citation: "",
+        };
+        let html = Description::parse(xml).unwrap().html(None, prose);
+        for needle in [
+            "<title>M: FMI 3.0 FMU (Co-Simulation)</title>",
+            "<tr><th>instantiationToken</th><td><code>{t}</code></td></tr>",
+            "<code>binaries/x86_64-linux/M.so</code>",
+            "<td>structuralParameter</td><td>fixed</td><td>UInt64</td><td></td><td>3</td>",
+            "<td>output</td><td>continuous</td><td>Float64[n]</td><td>m</td>",
+            "<td>Float64[2]</td>",
+            "<td>a &lt; b</td>",
+            "<p>a3</p>\n<section id=\"variables\">",
+            "<tr><th>hasEventMode</th><td>false</td></tr>",
+        ] {
+            assert!(html.contains(needle), "missing {needle:?}");
+        }
+        assert!(!html.contains("two"), "the FMI 2.0 part of the prose stays out");
+        assert_eq!(html.matches("<tr id=\"var-").count(), 3);
+    }
+
+    #[test]
+    fn the_prose_keeps_the_parts_of_its_version() {
+        let html = "a<fmi2>b</fmi2><fmi3>c</fmi3>d\n<fmi3>e</fmi3>\nf <fmix>";
+        assert_eq!(for_version(html, "2.0"), "abd\nf <fmix>");
+        assert_eq!(for_version(html, "3.0"), "acd\ne\nf <fmix>");
     }
 
     #[test]

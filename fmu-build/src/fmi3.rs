@@ -68,8 +68,8 @@ pub fn path_beside(fmi2: &Path) -> PathBuf {
     fmi2.with_file_name(format!("{stem}-fmi3.fmu"))
 }
 
-/// Packages the FMI 3.0 FMU of `xml` with `binaries` (and the FMI 2.0 FMU's icon,
-/// documentation and further files) at `out`; the model identifier must be the FMI 2.0 one (`expected`), the
+/// Packages the FMI 3.0 FMU of `xml` with `binaries` (the FMI 2.0 FMU's icon and further
+/// files, its own documentation page) at `out`; the model identifier must be the FMI 2.0 one (`expected`), the
 /// name of the libraries.
 pub fn write_fmu(
     out: &Path,

@@ -211,20 +211,24 @@ fn run(options: &Options) -> Result<()> {
         *bytes = darwin::finish(bytes, &model.model_identifier).context(platform.name)?;
     }
     let icon = assets::read(found.icon.as_ref())?;
-    let documentation = match &found.prose {
-        Some((model_html, citation_html)) => {
-            let description =
-                documentation::Description::parse(&xml).context(xml_path.display())?;
-            let model_html = assets::read(Some(model_html))?.unwrap_or_default();
-            let citation_html = assets::read(citation_html.as_ref())?.unwrap_or_default();
-            let prose = documentation::Prose {
-                model: &String::from_utf8_lossy(&model_html),
-                citation: &String::from_utf8_lossy(&citation_html),
-            };
-            Some(description.html(icon.as_deref(), prose))
-        }
+    // Each FMU's page from its own model description (FMI 2.0, FMI 3.0).
+    let prose = match &found.prose {
+        Some((model_html, citation_html)) => Some((
+            assets::read(Some(model_html))?.unwrap_or_default(),
+            assets::read(citation_html.as_ref())?.unwrap_or_default(),
+        )),
         None => None,
     };
+    let page = |xml: &str, path: &dyn std::fmt::Display| -> Result<Option<String>> {
+        let Some((model_html, citation_html)) = &prose else { return Ok(None) };
+        let description = documentation::Description::parse(xml).context(path)?;
+        let prose = documentation::Prose {
+            model: &String::from_utf8_lossy(model_html),
+            citation: &String::from_utf8_lossy(citation_html),
+        };
+        Ok(Some(description.html(icon.as_deref(), prose)))
+    };
+    let documentation = page(&xml, &xml_path.display())?;
     let platforms: Vec<&Platform> = options.platforms.to_vec();
     let mut files = licenses::files(&root, &package, &platforms)?;
     let fmu = match &options.out {
@@ -281,6 +285,7 @@ fn run(options: &Options) -> Result<()> {
             let fmu3 = fmi3::path_beside(&fmu);
             let files: Vec<package::File> =
                 files.iter().map(|(path, bytes)| package::File { path, bytes }).collect();
+            let documentation = page(xml3, &"the FMI 3.0 model description")?;
             let extras = (icon.as_deref(), documentation.as_ref().map(String::as_bytes));
             fmi3::write_fmu(&fmu3, xml3, &model.model_identifier, extras, &files, &binaries)?;
             let size = std::fs::metadata(&fmu3).context(fmu3.display())?.len();

@@ -2,10 +2,10 @@
 //! where their values come from; the description with scalars only ([`Layout::Scalars`])
 //! is the table of [`crate::model_description`].
 //!
-//! `build/fmi3.rs` generates the arrays' description from the scalar one and the tables
-//! included here: every FMI 2.0 variable keeps its value reference, except the per-mass scalars
-//! ([`FMI2_ELEMENTS`]), which become the arrays [`ARRAYS`] of size `n_masses` (the current
-//! value of the structural parameter). For `n_masses` = 0 the arrays are empty (zero-size
+//! `build/fmi3.rs` generates the arrays' description from the interface source, and the tables
+//! included here: every FMI 2.0 variable keeps its value reference, except the flattened
+//! elements of the source's arrays ([`FMI2_ELEMENTS`]), which are the arrays [`ARRAYS`] of size
+//! `n_masses` (the current value of the structural parameter). For `n_masses` = 0 the arrays are empty (zero-size
 //! arrays, FMI 3.0 §2.4.7.7): massless fibres have no point masses, and the straight
 //! segment from D to the anchor has only `fibre<f>.elongation_D`.
 //!

@@ -15,7 +15,11 @@ DOC = ROOT / "docs" / "model.md"
 def xml_variables() -> dict:
     root = ET.parse(ROOT / "modelDescription" / "modelDescription.xml").getroot()
     out = {}
-    for v in root.find("ModelVariables"):
+    # The scalars of the interface source that the FMI 2.0 FMU declares (its arrays and the
+    # variables of the FMI 3.0 description only are documented in docs/fmi3.md).
+    for v in root.find("ModelVariables").findall("ScalarVariable"):
+        if v.get("only") == "fmi3":
+            continue
         t = v[0]
         unit = t.get("unit", "") if t.tag == "Real" else f"({t.tag})"
         out[v.get("name")] = (v.get("causality"), unit, t.get("start", ""))

@@ -46,9 +46,9 @@ def pc():
 
 @pytest.fixture(scope="module")
 def variables() -> dict:
-    """name -> (ScalarVariable element, its type element) from the XML."""
+    """name -> (ScalarVariable element, its type element) from the interface source."""
     root = ET.parse(REPO_ROOT / "modelDescription" / "modelDescription.xml").getroot()
-    return {v.get("name"): (v, v[0]) for v in root.find("ModelVariables")}
+    return {v.get("name"): (v, v[0]) for v in root.find("ModelVariables").findall("ScalarVariable")}
 
 
 def run(script: str, *args: str, timeout: float = 240.0) -> subprocess.CompletedProcess:
