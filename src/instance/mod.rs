@@ -337,23 +337,6 @@ impl Pendulum {
         })
     }
 
-    /// [`Self::get`] converted for the master's type (`fmi2GetInteger`, `fmi3GetUInt64`, ...).
-    pub fn get_as<T>(
-        &mut self,
-        ctx: &Context,
-        kind: Kind,
-        vrs: &[u32],
-        out: &mut [T],
-        convert: impl Fn(f64) -> T,
-    ) -> FmiResult {
-        let mut buffer = vec![0.0; vrs.len()];
-        let result = self.get(ctx, kind, vrs, &mut buffer);
-        for (o, &v) in out.iter_mut().zip(&buffer) {
-            *o = convert(v);
-        }
-        result
-    }
-
     /// Why `variable` cannot be set to `value` now, if it cannot.
     fn check_set(&self, ctx: &Context, variable: &Variable, value: f64) -> Result<(), String> {
         let initializing =
