@@ -329,10 +329,11 @@ impl Pendulum {
                 "{} is a state of the layout modelDescription.xml describes, n_masses = \
                  {N_MASSES} ({} continuous states); this instance runs n_masses = {n}, whose \
                  point masses have no variables, so it and the other absent states read as 0 \
-                 (with fmi2Warning): read fibre1.x[i] ... fibre2.y[i] for \
+                 (with {}): read fibre1.x[i] ... fibre2.y[i] for \
                  the fibres' shape, or use an FMU built with fmu-build --n-masses {n}",
                 VARIABLES[i].name,
                 CONTINUOUS_STATES.len(),
+                ctx.function("Warning"),
             ),
         })
     }
