@@ -29,7 +29,7 @@ FREE_VIBRATION_STARTS = (0.01, 0.1)  # [rad]
 FREE_VIBRATION_TIME = 2.0  # [s], ~10 periods
 STATIC_SHIFT = 0.02  # [m] = the paper's x0, the quasi-static amplitude
 STATIC_DAMPING = 1000.0  # [N s/m] b_v for the static run: overdamped, settles in < 1 s
-CROSSCHECK_TOLERANCES = (1e-4, 1e-8)
+INDEPENDENT_MODEL_TOLERANCES = (1e-4, 1e-8)
 
 
 class Fmu:
@@ -133,8 +133,8 @@ def static_angle(fmu: Fmu) -> dict:
     }
 
 
-# cross-check cases: (label, FMU values, f, stop time, reference)
-CROSSCHECK_CASES = (
+# the cases against the independent implementations: (label, FMU values, f, stop time, reference)
+INDEPENDENT_MODEL_CASES = (
     ("massless, x0 = 0.02 m", {"n_masses": 0}, 5.0, 10.0, "massless"),
     ("massless, x0 = 0.02 m (large-amplitude branch)", {"n_masses": 0}, 4.3, 10.0, "massless"),
     ("massless, F_pre_paper = 661 N", {"n_masses": 0, "F_pre_paper": 661.0}, 6.0, 10.0, "massless"),
@@ -164,13 +164,13 @@ def reference_phi(kind: str, values: dict, f: float, t: np.ndarray) -> np.ndarra
     return rpm.simulate(t, method="DOP853", rtol=1e-10, atol=1e-12, params=p).phi
 
 
-def crosscheck(fmu: Fmu) -> list[dict]:
+def independent_models(fmu: Fmu) -> list[dict]:
     """max |φ_FMU - φ_reference| over the 1 ms points, FMU at 1e-4 and 1e-8."""
     out = []
-    for label, values, f, stop, kind in CROSSCHECK_CASES:
+    for label, values, f, stop, kind in INDEPENDENT_MODEL_CASES:
         t, ref = None, None
         row = {"case": label, "f": f, "stop_time": stop, "reference": kind}
-        for tol in CROSSCHECK_TOLERANCES:
+        for tol in INDEPENDENT_MODEL_TOLERANCES:
             t, phi = fmu.history(values, f, stop, tol)
             if ref is None:
                 ref = reference_phi(kind, values, f, t)
@@ -185,7 +185,7 @@ MEASUREMENTS: dict[str, Callable[[Fmu], object]] = {
     "preload_1099": preload_1099,
     "free_vibration": free_vibration,
     "static_angle": static_angle,
-    "crosscheck": crosscheck,
+    "independent_models": independent_models,
 }
 
 

@@ -246,7 +246,7 @@ def c_resonance(d: Data) -> Claim:
         f"steel wire: peak {deg(fine.amplitude)} at {hz(fine.f)} on the 0.1 Hz grid, {deg(five.amplitude)} at 5 Hz; "
         f"on the 1 Hz subgrid the peak is at {hz(coarse.f)}. Massless: {deg(m_fine.amplitude)} at {hz(m_fine.f)}",
         verdict,
-        resonance_why(d, peaks) + branch_crosscheck(d, m_fine.f),
+        resonance_why(d, peaks) + branch_independent_model(d, m_fine.f),
         "fig09_mass.png",
     )
 
@@ -277,9 +277,9 @@ def resonance_why(d: Data, peaks: dict) -> str:
     return text
 
 
-def branch_crosscheck(d: Data, f: float) -> str:
-    """' The independent ... ' for a cross-check run at the massless peak frequency f."""
-    rows = [r for r in d.m["crosscheck"] if r["reference"] == "massless" and math.isclose(r["f"], f)]
+def branch_independent_model(d: Data, f: float) -> str:
+    """' The independent ... ' for a run against the independent model at the massless peak frequency f."""
+    rows = [r for r in d.m["independent_models"] if r["reference"] == "massless" and math.isclose(r["f"], f)]
     if not rows:
         return ""
     r = rows[0]
@@ -287,11 +287,11 @@ def branch_crosscheck(d: Data, f: float) -> str:
     if dphi <= 0.01 * r["max_abs_phi_deg"]:
         return (
             f" The independent scipy model has the same branch: {r['max_abs_phi_deg']:.2f}° at {hz(f)} "
-            f"(massless), within {dphi:.1e}° of the FMU (cross-check table)."
+            f"(massless), within {dphi:.1e}° of the FMU (table of the independent models)."
         )
     return (
         f" The independent scipy model differs from the FMU at {hz(f)} (massless) by {dphi:.2f}° (its max abs(φ) "
-        f"{r['max_abs_phi_deg']:.2f}°, cross-check table)."
+        f"{r['max_abs_phi_deg']:.2f}°, table of the independent models)."
     )
 
 
@@ -779,7 +779,7 @@ CLAIMS: tuple[Callable[[Data], Claim], ...] = (
 
 
 # ---------------------------------------------------------------------------
-# sensitivity of the narrow windows and the cross-check
+# sensitivity of the narrow windows and the independent models
 
 
 def sensitivity_table(d: Data, key: str) -> list[str]:
@@ -891,12 +891,12 @@ def history_table(d: Data) -> list[str]:
     return lines
 
 
-def crosscheck_table(d: Data) -> list[str]:
+def independent_models_table(d: Data) -> list[str]:
     lines = [
         "| case | f | run | reference | max abs(φ) | max abs(Δφ), FMU at 1e-4 | at 1e-8 |",
         "|---|---|---|---|---|---|---|",
     ]
-    for r in d.m["crosscheck"]:
+    for r in d.m["independent_models"]:
         lines.append(
             f"| {r['case']} | {hz(r['f'])} | {r['stop_time']:g} s | {r['reference']} | {r['max_abs_phi_deg']:.3f}° | "
             f"{r['max_dphi_deg_tol0.0001']:.2e}° | {r['max_dphi_deg_tol1e-08']:.2e}° |"
@@ -1014,7 +1014,7 @@ def render(d: Data) -> str:
         w("")
         w(sensitivity_verdict(d, key))
     w("")
-    w("## Cross-check against the independent scipy implementations")
+    w("## Against the independent scipy implementations")
     w("")
     w(
         "`tests/python/reference_model.py` (massless, DOP853 at 1e-10 with the slack/taut switches as events) and "
@@ -1023,8 +1023,8 @@ def render(d: Data) -> str:
         "transverse modes are undamped and late times are not converged in any method ([solver.md](../solver.md#why-these-methods-the-prototype-study))."
     )
     w("")
-    out.extend(crosscheck_table(d))
-    same = [r["case"] for r in d.m["crosscheck"] if r["max_dphi_deg_tol0.0001"] == r["max_dphi_deg_tol1e-08"]]
+    out.extend(independent_models_table(d))
+    same = [r["case"] for r in d.m["independent_models"] if r["max_dphi_deg_tol0.0001"] == r["max_dphi_deg_tol1e-08"]]
     if same:
         w("")
         w(

@@ -157,7 +157,7 @@ def measurements(**changes) -> dict:
             "segment_rest_length": 0.1286,
             "segment_shortening": 0.1330,
         },
-        "crosscheck": [
+        "independent_models": [
             {
                 "case": "massless",
                 "f": 5.0,
