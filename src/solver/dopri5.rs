@@ -206,7 +206,10 @@ fn stages<S: OdeSystem>(
     let tol = m.tol;
     for i in 0..n {
         let e = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
-        let scale = tol.atol + tol.rtol * y[i].abs().max(y_new[i].abs());
+        // `max` by one comparison (one vmaxpd where f64::max takes several
+        // instructions): the same value, `y` of an accepted step being finite.
+        let (a, b) = (y[i].abs(), y_new[i].abs());
+        let scale = tol.atol + tol.rtol * if b > a { b } else { a };
         s[i] = (e / scale) * (e / scale);
     }
     let sum = s.iter().fold(0.0, |sum, w| sum + w);
