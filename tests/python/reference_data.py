@@ -2,7 +2,7 @@
 with its provenance.
 
 reference_point_mass.simulate of the paper's case over 0-0.5 s on the 1 ms grid,
-DOP853 at rtol 1e-10, takes 1-2 min of Python; its result depends only on
+DOP853 at rtol 1e-10, takes some 590,000 right-hand sides of numpy; its result depends only on
 reference_point_mass.py (the independent model, which shares no code with the
 FMU), the call below and numpy/scipy. So it is computed once and stored in
 data/point_mass_reference.npz with those as its provenance. ``load()`` returns
