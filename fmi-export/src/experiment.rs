@@ -4,6 +4,7 @@
 //! `fmi3EnterInitializationMode`/`fmi3DoStep` take the same numbers).
 
 use crate::model_description::Num;
+use crate::state_codec::{Reader, Writer};
 
 /// Relative slack accepted between the master's communication point and the
 /// instance's time, and past the stop time (rounding of the master's clock).
@@ -76,6 +77,51 @@ pub fn check_step(now: f64, t: f64, h: f64, stop_time: Option<f64>) -> Result<f6
         ));
     }
     Ok(end)
+}
+
+/// The experiment of an instance (`fmi2SetupExperiment`, the arguments of
+/// `fmi3EnterInitializationMode`), and its part of a serialized state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Experiment {
+    pub tolerance: f64,
+    pub start_time: f64,
+    pub stop_time: Option<f64>,
+}
+
+impl Experiment {
+    /// The experiment from arguments [`check_experiment`] accepts, `default_tolerance` where the
+    /// master defines none.
+    pub fn new(
+        tolerance: Option<f64>,
+        default_tolerance: f64,
+        start_time: f64,
+        stop_time: Option<f64>,
+    ) -> Result<Self, String> {
+        check_experiment(tolerance, start_time, stop_time)?;
+        Ok(Self { tolerance: tolerance.unwrap_or(default_tolerance), start_time, stop_time })
+    }
+
+    /// `tolerance f64 | start f64 | stop defined u8 | stop f64` (0 if undefined).
+    pub fn encode(&self, w: &mut Writer) {
+        w.f64(self.tolerance);
+        w.f64(self.start_time);
+        w.u8(self.stop_time.is_some() as u8);
+        w.f64(self.stop_time.unwrap_or(0.0));
+    }
+
+    /// The experiment written by [`Self::encode`], checked as the master's would be.
+    pub fn decode(r: &mut Reader) -> Result<Self, String> {
+        let (tolerance, start_time) = (r.f64()?, r.f64()?);
+        let (has_stop, stop) = (r.u8()?, r.f64()?);
+        // A stop time may be +inf, never NaN or before the start.
+        let stop_ok = has_stop == 0 || !(stop.is_nan() || stop < start_time);
+        if !(tolerance > 0.0 && tolerance < 1.0 && start_time.is_finite() && stop_ok) {
+            return Err(format!(
+                "invalid experiment: tolerance {tolerance}, start {start_time}, stop {stop}"
+            ));
+        }
+        Ok(Self { tolerance, start_time, stop_time: (has_stop != 0).then_some(stop) })
+    }
 }
 
 #[cfg(test)]

@@ -11,7 +11,9 @@
 //!   [`log_categories`] (the model's declared log categories and which are enabled),
 //!   [`model_description`] (the types of the variable table that `fmi-codegen` generates,
 //!   and the checks of a set value against it), [`experiment`] (the checks of an experiment
-//!   and of a step's times),
+//!   and of a step's times, the experiment and its state bytes), [`table`] (what a model
+//!   with such a table needs: typed values kept as `f64`, scalars and arrays of one call, the
+//!   ranges of stored values),
 //!   [`state_codec`] (the byte format and framing of serialized FMU states) and, behind the
 //!   `fault-injection` feature, [`fault_injection`]; [`interface`], [`handle`] (opaque
 //!   pointers for the master) and [`gateway`] (the checked run of a call) serve both versions;
@@ -64,5 +66,6 @@ pub mod model_description;
 pub mod resource_uri;
 pub mod state_codec;
 pub mod status;
+pub mod table;
 
 pub use model::Model;

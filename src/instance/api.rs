@@ -8,32 +8,16 @@
 
 use super::variables::{array_values, float64, state_nominals, state_order, undeclared};
 use super::variables::{Array, Float64, Quantity, INSTANTIATION_TOKEN};
-use super::{fmu_state, FmiError, FmiResult, Interface, Pendulum};
-use crate::model_description::{vr, Kind, GUID, LOG_CATEGORIES};
+use super::{fmu_state, FmiError, FmiResult, Interface, Num, Pendulum, Status, INPUTS};
+use crate::model_description::{vr, Kind, DEFAULT_TOLERANCE, GUID, LOG_CATEGORIES};
+use crate::physics::excitation::LinearInput;
+use crate::physics::parameters::Parameters;
+use fmi_export::experiment::{check_step, Experiment};
 use fmi_export::model::{Capabilities, Context, Description, DiscreteStates, Layout, Model};
-use fmi_export::model::{StepOutcome, VarType, VariableInfo};
+use fmi_export::model::{Phase, StepOutcome, VarType, VariableInfo};
 use fmi_export::model_description::Variability;
 use fmi_export::state_codec::{Reader, Writer};
-
-/// The error for a value reference that is no variable of type `ty`.
-fn not_a(ctx: &Context, ty: VarType, r: u32) -> FmiError {
-    let name = ctx.type_name(ty);
-    // "an Int32", "a UInt64" (said "you-int").
-    let article = if name.starts_with('I') { "an" } else { "a" };
-    FmiError::error(format!(
-        "value reference {r} is not {article} {name} variable of this FMU (see the {} \
-         modelDescription.xml)",
-        ctx.standard()
-    ))
-}
-
-/// `Ok` if the description declares every one of `vrs` as a scalar of `ty` (kind `kind`).
-fn check_scalars(ctx: &Context, ty: VarType, kind: Kind, vrs: &[u32]) -> FmiResult {
-    match undeclared(ctx.layout, ty, kind, vrs) {
-        Some(r) => Err(not_a(ctx, ty, r)),
-        None => Ok(()),
-    }
-}
+use fmi_export::table::{first_derivatives, not_a, F64Scalars, Split};
 
 /// `Ok(Some(array))` for an array, `Ok(None)` for a scalar `Float64` output candidate (an
 /// error for `time`, the elongation at D and unknown references).
@@ -48,36 +32,6 @@ fn output_array(ctx: &Context, r: u32) -> FmiResult<Option<&'static Array>> {
         ))),
         None => Err(not_a(ctx, VarType::Float64, r)),
     }
-}
-
-/// Reads the scalars `vrs` of `ty` (kind `kind`) as `f64` and converts them.
-fn get_as<T>(
-    p: &mut Pendulum,
-    ctx: &Context,
-    (ty, kind): (VarType, Kind),
-    vrs: &[u32],
-    out: &mut [T],
-    convert: impl Fn(f64) -> T,
-) -> FmiResult {
-    check_scalars(ctx, ty, kind, vrs)?;
-    let mut buffer = vec![0.0; vrs.len()];
-    let result = p.get(ctx, kind, vrs, &mut buffer);
-    for (o, &v) in out.iter_mut().zip(&buffer) {
-        *o = convert(v);
-    }
-    result
-}
-
-/// Sets the scalars `vrs` of `ty` (kind `kind`) from `values` as `f64`.
-fn set_as(
-    p: &mut Pendulum,
-    ctx: &Context,
-    (ty, kind): (VarType, Kind),
-    vrs: &[u32],
-    values: Vec<f64>,
-) -> FmiResult {
-    check_scalars(ctx, ty, kind, vrs)?;
-    p.set(ctx, kind, vrs, &values)
 }
 
 impl Model for Pendulum {
@@ -130,56 +84,84 @@ impl Model for Pendulum {
         start_time: f64,
         stop_time: Option<f64>,
     ) -> FmiResult {
-        Pendulum::setup_experiment(self, ctx, tolerance, start_time, stop_time)
-    }
-
-    fn enter_initialization_mode(&mut self, ctx: &Context) -> FmiResult {
-        Pendulum::enter_initialization_mode(self, ctx)
-    }
-
-    fn exit_initialization_mode(&mut self, ctx: &Context) -> FmiResult {
-        Pendulum::exit_initialization_mode(self, ctx)
-    }
-
-    fn terminate(&mut self, ctx: &Context) -> FmiResult {
-        Pendulum::terminate(self, ctx);
+        self.run.experiment = Experiment::new(tolerance, DEFAULT_TOLERANCE, start_time, stop_time)
+            .map_err(FmiError::error)?;
+        self.run.stale = true;
+        ctx.event(&format!(
+            "experiment: tolerance {} ({}), start {start_time} s, stop {}",
+            self.run.experiment.tolerance,
+            if tolerance.is_some() { "from the master" } else { "default" },
+            stop_time.map_or("undefined".into(), |s| format!("{s} s")),
+        ));
         Ok(())
     }
 
-    /// Scalars through [`Pendulum::get`] (one call), then the arrays, `time` and the
+    fn enter_initialization_mode(&mut self, ctx: &Context) -> FmiResult {
+        self.rebuild()?;
+        ctx.event("entered initialization mode");
+        Ok(())
+    }
+
+    /// Then stepComplete (Co-Simulation) or event mode (Model Exchange: the branches from
+    /// the initial state, held since the rebuild; the event update switches them for set
+    /// inputs).
+    fn exit_initialization_mode(&mut self, ctx: &Context) -> FmiResult {
+        if self.run.stale {
+            self.rebuild()?;
+        }
+        if self.interface == Interface::ModelExchange {
+            // The initial branches from the initial state, which the master may have set in
+            // initialization mode: slack unless stretched beyond the hysteresis.
+            self.current()?.hold_branches();
+        }
+        let p = Parameters::from_values(&self.run.values);
+        ctx.event(&format!(
+            "initialized: l_eq = {} m, l_v0 = {} m, f_natural = {} Hz; {} states, solver {}",
+            p.l_eq(),
+            p.l_v0(),
+            p.f_natural(),
+            self.simulation().state().len(),
+            self.simulation().method().name()
+        ));
+        Ok(())
+    }
+
+    fn terminate(&mut self, ctx: &Context) -> FmiResult {
+        if let Some(sim) = &self.run.simulation {
+            let s = sim.stats();
+            ctx.event(&format!(
+                "terminated at t = {} s; solver: {} steps accepted, {} rejected, {} RHS evaluations",
+                sim.time(),
+                s.accepted,
+                s.rejected,
+                s.rhs_evals
+            ));
+        }
+        Ok(())
+    }
+
+    /// Scalars through [`F64Scalars::get_f64`] (one call), then the arrays, `time` and the
     /// elongations at D from the simulation.
     fn get_float64(&mut self, ctx: &Context, vrs: &[u32], out: &mut [f64]) -> FmiResult {
-        let vars = vrs
-            .iter()
-            .map(|&r| float64(ctx.layout, r).ok_or_else(|| not_a(ctx, VarType::Float64, r)))
-            .collect::<FmiResult<Vec<_>>>()?;
-        if vars.iter().all(|v| *v == Float64::Scalar) {
-            return self.get(ctx, Kind::Real, vrs, out);
+        let split = Split::new(vrs, |r| match float64(ctx.layout, r) {
+            None => Err(not_a(ctx, VarType::Float64, r)),
+            Some(Float64::Scalar) => Ok(None),
+            Some(v) => Ok(Some(v)),
+        })?;
+        if split.scalars_only() {
+            return self.get_f64(ctx, Kind::Real, vrs, out);
         }
-        let scalars: Vec<u32> = vrs
-            .iter()
-            .zip(&vars)
-            .filter(|(_, v)| **v == Float64::Scalar)
-            .map(|(&r, _)| r)
-            .collect();
+        let scalars = split.scalars();
         let mut values = vec![0.0; scalars.len()];
-        self.get(ctx, Kind::Real, &scalars, &mut values)?;
-        let sim = self.current()?;
-        let mut values = values.into_iter();
-        let mut rest = out;
-        for v in &vars {
-            let chunk = match v {
-                Float64::Scalar => vec![values.next().expect("one value per scalar")],
-                Float64::Time => vec![sim.time()],
-                Float64::ElongationD(f) => vec![sim.segment_indicators(*f)[0]],
-                Float64::Array(a) => array_values(sim, a),
-            };
-            // The front end checked nValues against the same sizes (variable_info).
-            let len = chunk.len().min(rest.len());
-            let (head, tail) = std::mem::take(&mut rest).split_at_mut(len);
-            head.copy_from_slice(&chunk[..len]);
-            rest = tail;
-        }
+        self.get_f64(ctx, Kind::Real, &scalars, &mut values)?;
+        let sim = &*self.current()?;
+        // The front end checked nValues against the same sizes (variable_info).
+        split.fill(values, out, |v| match v {
+            Float64::Time => vec![sim.time()],
+            Float64::ElongationD(f) => vec![sim.segment_indicators(*f)[0]],
+            Float64::Array(a) => array_values(sim, a),
+            Float64::Scalar => unreachable!("scalars are filled from their values"),
+        });
         Ok(())
     }
 
@@ -209,36 +191,15 @@ impl Model for Pendulum {
             };
             return Err(FmiError::error(why));
         }
-        self.set(ctx, Kind::Real, vrs, values)
+        self.set_f64(ctx, Kind::Real, vrs, values)
     }
 
-    fn get_int32(&mut self, ctx: &Context, vrs: &[u32], out: &mut [i32]) -> FmiResult {
-        get_as(self, ctx, (VarType::Int32, Kind::Integer), vrs, out, |v| v as i32)
-    }
-
-    fn set_int32(&mut self, ctx: &Context, vrs: &[u32], values: &[i32]) -> FmiResult {
-        let values = values.iter().map(|&v| f64::from(v)).collect();
-        set_as(self, ctx, (VarType::Int32, Kind::Integer), vrs, values)
-    }
-
-    fn get_uint64(&mut self, ctx: &Context, vrs: &[u32], out: &mut [u64]) -> FmiResult {
-        get_as(self, ctx, (VarType::UInt64, Kind::Integer), vrs, out, |v| v as u64)
-    }
-
-    /// `n_masses` (the FMI 3.0 front end allows it in Configuration Mode only); its range
-    /// 0..=50 is checked as every value's (a `u64` beyond 2^53 rounds, but lies outside it).
-    fn set_uint64(&mut self, ctx: &Context, vrs: &[u32], values: &[u64]) -> FmiResult {
-        let values = values.iter().map(|&v| v as f64).collect();
-        set_as(self, ctx, (VarType::UInt64, Kind::Integer), vrs, values)
-    }
-
-    fn get_boolean(&mut self, ctx: &Context, vrs: &[u32], out: &mut [bool]) -> FmiResult {
-        get_as(self, ctx, (VarType::Boolean, Kind::Boolean), vrs, out, |v| v != 0.0)
-    }
-
-    fn set_boolean(&mut self, ctx: &Context, vrs: &[u32], values: &[bool]) -> FmiResult {
-        let values = values.iter().map(|&v| if v { 1.0 } else { 0.0 }).collect();
-        set_as(self, ctx, (VarType::Boolean, Kind::Boolean), vrs, values)
+    // `n_masses` is the UInt64 (the FMI 3.0 front end allows it in Configuration Mode only);
+    // its range 0..=50 is checked as every value's.
+    fmi_export::f64_scalar_access! {
+        get_int32, set_int32, i32, Int32, Integer;
+        get_uint64, set_uint64, u64, UInt64, Integer;
+        get_boolean, set_boolean, bool, Boolean, Boolean;
     }
 
     // ------------------------------------------------------------ Model Exchange
@@ -252,23 +213,51 @@ impl Model for Pendulum {
     }
 
     fn set_time(&mut self, _: &Context, t: f64) -> FmiResult {
-        Pendulum::set_time(self, t)
+        if !t.is_finite() {
+            return Err(FmiError::error(format!("time = {t} is not finite")));
+        }
+        self.current()?.set_time(t);
+        Ok(())
     }
 
     fn set_continuous_states(&mut self, ctx: &Context, x: &[f64]) -> FmiResult {
-        Pendulum::set_continuous_states(self, state_order(ctx.layout), x)
+        self.check_state_count(x.len())?;
+        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+            return Err(FmiError::error(format!("x[{i}] = {} is not finite", x[i])));
+        }
+        self.current()?.set_continuous_states(state_order(ctx.layout), x);
+        Ok(())
     }
 
     fn get_continuous_states(&mut self, ctx: &Context, x: &mut [f64]) -> FmiResult {
-        self.continuous_states(state_order(ctx.layout), x)
+        self.check_state_count(x.len())?;
+        self.current()?.continuous_states(state_order(ctx.layout), x);
+        Ok(())
     }
 
+    /// With the branches locked at the last event; Discard where they are not finite (the
+    /// master may retry with a smaller step).
     fn get_continuous_state_derivatives(&mut self, ctx: &Context, dx: &mut [f64]) -> FmiResult {
-        self.derivatives(state_order(ctx.layout), dx)
+        self.check_state_count(dx.len())?;
+        let sim = self.current()?;
+        sim.derivatives(state_order(ctx.layout), dx);
+        if let Some(i) = dx.iter().position(|v| !v.is_finite()) {
+            return Err(FmiError {
+                status: Status::Discard,
+                message: format!(
+                    "the derivative {i} is not finite at t = {} s: the state is outside the \
+                     model's range (diverged motion); reduce the step or the parameters",
+                    sim.time()
+                ),
+            });
+        }
+        Ok(())
     }
 
     fn get_event_indicators(&mut self, _: &Context, z: &mut [f64]) -> FmiResult {
-        self.event_indicators(z)
+        self.check_count(z.len(), self.event_indicator_count(), "ni")?;
+        self.current()?.event_indicators(z);
+        Ok(())
     }
 
     /// The `nominal` attributes of the states (constant for a layout and `n_masses`).
@@ -280,40 +269,103 @@ impl Model for Pendulum {
         Ok(())
     }
 
-    /// Nothing is discrete but the fibre segments' branches, so one call converges: no
-    /// further iteration, no time event, states and nominals unchanged.
+    /// Switches the segments whose indicator changed sign. Nothing else is discrete, so one
+    /// call converges: no further iteration, no time event, states and nominals unchanged.
     fn update_discrete_states(&mut self, ctx: &Context) -> FmiResult<DiscreteStates> {
-        self.new_discrete_states(ctx)?;
+        let sim = self.current()?;
+        let switched = sim.update_branches();
+        let t = sim.time();
+        if switched > 0 {
+            ctx.event(&format!("t = {t} s: {switched} fibre segment(s) switched taut/slack"));
+        }
         Ok(DiscreteStates::default())
     }
 
+    /// A step event where a held branch disagrees with its indicator: a switch the master's
+    /// root finder has not handled yet. That is a double crossing inside its step, or a root
+    /// it located and will handle next (fmpy calls this at each root, before
+    /// fmi2EnterEventMode): the event updates the branches.
     fn completed_integrator_step(&mut self, ctx: &Context) -> FmiResult<(bool, bool)> {
-        Pendulum::completed_integrator_step(self, ctx)
+        let missed = self.current()?.missed_switches();
+        if missed > 0 {
+            let t = self.simulation().time();
+            ctx.event(&format!(
+                "t = {t} s: the held branch of {missed} segment(s) differs from the sign of its \
+                 event indicator: step event"
+            ));
+        }
+        Ok((missed > 0, false))
     }
 
     // ------------------------------------------------------------ Co-Simulation
 
-    fn do_step(&mut self, ctx: &Context, t: f64, h: f64) -> FmiResult<StepOutcome> {
-        Pendulum::do_step(self, ctx, t, h)?;
+    /// A step the solver cannot complete is discarded (the front end moves the instance to
+    /// its state for it).
+    fn do_step(&mut self, _: &Context, t: f64, h: f64) -> FmiResult<StepOutcome> {
+        let now = self.simulation().time();
+        let stop = self.run.experiment.stop_time;
+        let t_end = check_step(now, t, h, stop).map_err(FmiError::error)?;
+        let sim = self.run.simulation.as_mut().expect("simulation exists after initialization");
+        // Outputs are derived from the state when read (`get_f64`), not here.
+        if let Err(e) = sim.advance(t_end) {
+            self.run.terminated = true;
+            // The front end adds what the master may do next (FMI 2.0: read the last
+            // successful time; FMI 3.0: the FMU is put back as before the call).
+            let message =
+                format!("the step from {} s to {} s was not completed: {e}", Num(t), Num(t_end));
+            return Err(FmiError { status: Status::Discard, message });
+        }
         Ok(StepOutcome::completed(self.last_successful_time()))
     }
 
     fn last_successful_time(&self) -> f64 {
-        Pendulum::last_successful_time(self)
+        self.simulation().time()
     }
 
     fn is_terminated(&self) -> bool {
-        Pendulum::is_terminated(self)
+        self.run.terminated
     }
 
+    /// First derivatives of `x` and `ψ`.
     fn set_input_derivatives(
         &mut self,
         ctx: &Context,
         vrs: &[u32],
         orders: &[i32],
-        values: &[f64],
+        rates: &[f64],
     ) -> FmiResult {
-        Pendulum::set_input_derivatives(self, ctx, vrs, orders, values)
+        let mut new = self.run.rates;
+        for (k, rate) in first_derivatives(&INPUTS, vrs, orders, rates)? {
+            *(if k == 0 { &mut new.x } else { &mut new.psi }) = rate;
+        }
+        match ctx.phase {
+            Phase::Step => {
+                let sim =
+                    self.run.simulation.as_mut().expect("simulation exists after initialization");
+                let t = sim.time();
+                if new.given_at != Some(t) {
+                    // Rates given at an earlier point expire: only those given now apply.
+                    new.x = if vrs.contains(&vr::X) { new.x } else { 0.0 };
+                    new.psi = if vrs.contains(&vr::PSI) { new.psi } else { 0.0 };
+                }
+                new.given_at = Some(t);
+                // From the inputs' present values, so they stay continuous.
+                let from = |u: &LinearInput, rate| LinearInput { value: u.at(t).0, rate, t_ref: t };
+                if vrs.contains(&vr::X) {
+                    sim.excitation.x = from(&sim.excitation.x, new.x);
+                }
+                if vrs.contains(&vr::PSI) {
+                    sim.excitation.psi = from(&sim.excitation.psi, new.psi);
+                }
+                self.run.rates = new;
+            }
+            _ => {
+                new.given_at = None;
+                self.run.rates = new;
+                self.run.stale = true;
+            }
+        }
+        Ok(())
     }
 
     /// First derivatives of the scalar outputs (the arrays' are not provided).
@@ -355,33 +407,22 @@ impl Model for Pendulum {
                 "providesDirectionalDerivatives = false in <ModelExchange>",
             ));
         }
-        let mut arrays = Vec::with_capacity(unknowns.len());
-        for &r in unknowns {
-            let array = output_array(ctx, r)?;
-            if let Some(a) = array.filter(|a| !a.output) {
-                return Err(FmiError::error(format!(
+        let split = Split::new(unknowns, |r| -> FmiResult<Option<&'static Array>> {
+            match output_array(ctx, r)? {
+                Some(a) if !a.output => Err(FmiError::error(format!(
                     "unknown: {} is not an output (the unknowns are the outputs)",
                     a.name
-                )));
+                ))),
+                array => Ok(array),
             }
-            arrays.push(array);
-        }
-        if arrays.iter().all(Option::is_none) {
+        })?;
+        if split.scalars_only() {
             return self.directional_derivative(ctx, unknowns, knowns, seed, sensitivity);
         }
-        let scalars: Vec<u32> =
-            unknowns.iter().zip(&arrays).filter(|(_, a)| a.is_none()).map(|(&r, _)| r).collect();
+        let scalars = split.scalars();
         let mut values = vec![0.0; scalars.len()];
         self.directional_derivative(ctx, &scalars, knowns, seed, &mut values)?;
-        let (n, mut values) = (self.n_masses(), values.into_iter());
-        let mut rest = sensitivity.iter_mut();
-        for array in arrays {
-            let (len, value) = match array {
-                Some(_) => (n, 0.0),
-                None => (1, values.next().expect("one value per scalar")),
-            };
-            rest.by_ref().take(len).for_each(|o| *o = value);
-        }
+        split.fill(values, sensitivity, |_| vec![0.0; self.n_masses()]);
         Ok(())
     }
 

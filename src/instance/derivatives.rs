@@ -2,31 +2,14 @@
 //! argument checks and the choice of the derivative; the derivatives come
 //! from [`crate::simulation::Simulation`] (`simulation/derivatives.rs`).
 
-use super::{FmiError, FmiResult, Num, Pendulum};
-use crate::model_description::{index_of, vr, Causality, Kind, VARIABLES};
+use super::{FmiError, FmiResult, Num, Pendulum, INPUTS};
+use crate::model_description::{Causality, VARIABLES};
 use crate::simulation::Simulation;
 use fmi_export::model::{Context, Phase};
+use fmi_export::table::{list_inputs, of_causality};
 
 /// `maxOutputDerivativeOrder` of the model description.
 const MAX_OUTPUT_DERIVATIVE_ORDER: i32 = 1;
-
-/// Slots in `VARIABLES` of the Real variables `vrs` of the causalities
-/// `allowed`, or what is wrong.
-fn slots(vrs: &[u32], allowed: &[Causality], what: &str) -> FmiResult<Vec<usize>> {
-    (vrs.iter())
-        .map(|&r| {
-            index_of(Kind::Real, r)
-                .filter(|&i| allowed.contains(&VARIABLES[i].causality))
-                .ok_or_else(|| {
-                    FmiError::error(format!(
-                        "{what} value reference {r} is not a Real output{} of this FMU (see \
-                         ModelStructure in modelDescription.xml)",
-                        if allowed.len() > 1 { " or calculated parameter" } else { "" }
-                    ))
-                })
-        })
-        .collect()
-}
 
 /// Copies the derivatives `by_slot` of the outputs at `slots` to `out`,
 /// refusing undefined ones.
@@ -66,7 +49,7 @@ impl Pendulum {
         orders: &[i32],
         out: &mut [f64],
     ) -> FmiResult {
-        let slots = slots(vrs, &[Causality::Output], "vr:")?;
+        let slots = of_causality(VARIABLES, vrs, &[Causality::Output], "vr:")?;
         if let Some((&order, &i)) = orders.iter().zip(&slots).find(|(&o, _)| o != 1) {
             return Err(FmiError::error(format!(
                 "order {order} for {}: this FMU provides the first time derivative of its \
@@ -99,35 +82,32 @@ impl Pendulum {
         } else {
             &[Causality::Output]
         };
-        let slots = slots(unknowns, unknown_kinds, "unknown:")?;
-        let mut direction = (0.0, 0.0);
+        let slots = of_causality(VARIABLES, unknowns, unknown_kinds, "unknown:")?;
+        let mut direction = [0.0; 2];
         for (&r, &s) in knowns.iter().zip(seed) {
-            let (name, component) = match r {
-                vr::X => ("x", &mut direction.0),
-                vr::PSI => ("psi", &mut direction.1),
-                _ => {
-                    return Err(FmiError::error(format!(
-                        "known: value reference {r} is not an input; the knowns are the inputs \
-                         x ({}) and psi ({}) (derivatives with respect to parameters are not \
-                         provided)",
-                        vr::X,
-                        vr::PSI
-                    )))
-                }
+            let Some(k) = INPUTS.iter().position(|&(v, _)| v == r) else {
+                return Err(FmiError::error(format!(
+                    "known: value reference {r} is not an input; the knowns are the inputs {} \
+                     (derivatives with respect to parameters are not provided)",
+                    list_inputs(&INPUTS)
+                )));
             };
             if !s.is_finite() {
                 return Err(FmiError::error(format!(
-                    "dvKnown for {name} = {} is not a finite number",
+                    "dvKnown for {} = {} is not a finite number",
+                    INPUTS[k].1,
                     Num(s)
                 )));
             }
-            *component += s;
+            direction[k] += s;
         }
         let sim = self.current_simulation()?;
         let mut by_slot: Vec<f64> = (VARIABLES.iter())
             .map(|v| if v.causality == Causality::CalculatedParameter { 0.0 } else { f64::NAN })
             .collect();
-        sim.output_input_derivatives(direction, initial, |slot, d| by_slot[slot] = d);
+        sim.output_input_derivatives((direction[0], direction[1]), initial, |slot, d| {
+            by_slot[slot] = d
+        });
         write_derivatives(&by_slot, &slots, out, sim.time())
     }
 }

@@ -12,13 +12,15 @@
 //! declared range, so a state from another build, a truncated or a corrupted
 //! one is refused with a message.
 
-use super::{fixed_layout, Experiment, InputRates, Interface, Pendulum, Run};
-use crate::model_description::{Causality, VARIABLES};
+use super::{fixed_layout, InputRates, Interface, Pendulum, Run};
+use crate::model_description::VARIABLES;
 use crate::physics::parameters::Parameters;
 use crate::simulation::Simulation;
 use crate::values::Values;
+use fmi_export::experiment::Experiment;
 use fmi_export::model::Layout;
 use fmi_export::state_codec::{Reader, Writer};
+use fmi_export::table::check_ranges;
 
 /// Version of the payload; 2: the interface (Model Exchange or Co-Simulation) and the
 /// locked branches.
@@ -28,11 +30,7 @@ pub const VERSION: u64 = 2;
 pub fn encode(model: &Pendulum, p: &mut Writer) {
     let run = &model.run;
     p.f64s(run.values.slots());
-    let e = run.experiment;
-    p.f64(e.tolerance);
-    p.f64(e.start_time);
-    p.u8(e.stop_time.is_some() as u8);
-    p.f64(e.stop_time.unwrap_or(0.0));
+    run.experiment.encode(p);
     p.u8(run.stale as u8);
     p.u8(run.terminated as u8);
     let r = run.rates;
@@ -51,18 +49,10 @@ pub fn decode(r: &mut Reader, interface: Interface, layout: Layout) -> Result<Pe
     let fixed_layout = fixed_layout(interface, layout);
     let values = Values::from_slots(r.f64s(VARIABLES.len(), "variable values")?)
         .expect("length checked by the reader");
-    check_values(&values)?;
-    let (tolerance, start_time) = (r.f64()?, r.f64()?);
-    let (has_stop, stop) = (r.u8()?, r.f64()?);
-    // The rules of fmi2SetupExperiment: a stop time may be +inf, never NaN or before the start.
-    let stop_ok = has_stop == 0 || !(stop.is_nan() || stop < start_time);
-    if !(tolerance > 0.0 && tolerance < 1.0 && start_time.is_finite() && stop_ok) {
-        return Err(format!(
-            "invalid experiment: tolerance {tolerance}, start {start_time}, stop {stop}"
-        ));
-    }
-    let experiment =
-        Experiment { tolerance, start_time, stop_time: (has_stop != 0).then_some(stop) };
+    check_ranges(VARIABLES, values.slots(), |v, x| {
+        Parameters::check_value(v.vr, x).map_err(|e| format!("{} {e}", v.name))
+    })?;
+    let experiment = Experiment::decode(r)?;
     let (stale, terminated) = (r.u8()? != 0, r.u8()? != 0);
     let (rx, rpsi, has_given, given) = (r.f64()?, r.f64()?, r.u8()?, r.f64()?);
     if !(rx.is_finite() && rpsi.is_finite() && given.is_finite()) {
@@ -74,7 +64,7 @@ pub fn decode(r: &mut Reader, interface: Interface, layout: Layout) -> Result<Pe
         _ => {
             let params = Parameters::from_values(&values);
             params.check()?;
-            Some(Simulation::decode(r, &params, tolerance)?)
+            Some(Simulation::decode(r, &params, experiment.tolerance)?)
         }
     };
     if let Some(n) =
@@ -88,19 +78,4 @@ pub fn decode(r: &mut Reader, interface: Interface, layout: Layout) -> Result<Pe
         fixed_layout,
         run: Run { values, experiment, simulation, stale, terminated, rates },
     })
-}
-
-/// Parameters and inputs as `fmi2Set*` would accept them.
-fn check_values(values: &Values) -> Result<(), String> {
-    for (v, &x) in VARIABLES.iter().zip(values.slots()) {
-        if !matches!(v.causality, Causality::Parameter | Causality::Input) {
-            continue;
-        }
-        let (lo, hi) = (v.min.unwrap_or(f64::NEG_INFINITY), v.max.unwrap_or(f64::INFINITY));
-        if !(x.is_finite() && x >= lo && x <= hi) {
-            return Err(format!("{} = {x} is outside its range [{lo}, {hi}]", v.name));
-        }
-        Parameters::check_value(v.vr, x).map_err(|e| format!("{} {e}", v.name))?;
-    }
-    Ok(())
 }

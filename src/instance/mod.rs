@@ -17,17 +17,20 @@ use crate::model_description::{vr, ContinuousState, CONTINUOUS_STATES, DEFAULT_T
 use crate::model_description::{Causality, Kind, Variable, VARIABLES};
 use crate::physics::excitation::LinearInput;
 use crate::physics::parameters::Parameters;
-pub use crate::simulation::StateOrder;
 use crate::simulation::{excitation, write_calculated_parameters, Method, Simulation};
 use crate::values::Values;
-use fmi_export::experiment::{check_experiment, check_step};
-use fmi_export::model::{Context, Layout, Phase};
+use fmi_export::experiment::Experiment;
+use fmi_export::model::{Context, Layout, Phase, VarType};
 pub use fmi_export::model_description::Num;
 use fmi_export::model_description::{check_set, resolve};
 pub use fmi_export::status::{FmiError, FmiResult, Status};
+use fmi_export::table::F64Scalars;
 
 /// The interface an instance was created for (the same two in FMI 2.0 and 3.0).
 pub use fmi_export::interface::Interface;
+
+/// The inputs, whose first derivatives the FMU interpolates (value reference, name).
+pub(crate) const INPUTS: [(u32, &str); 2] = [(vr::X, "x"), (vr::PSI, "psi")];
 
 /// Whether the simulation runs in `phase` (inputs and tunable parameters go into it).
 fn running(phase: Phase) -> bool {
@@ -43,20 +46,6 @@ fn is_state_among(v: &Variable, states: &[ContinuousState]) -> bool {
 /// only with the described layout (all continuous states but φ and ω).
 fn is_mass_state(v: &Variable) -> bool {
     is_state_among(v, &CONTINUOUS_STATES[2..])
-}
-
-/// The experiment (`fmi2SetupExperiment`, `fmi3EnterInitializationMode`).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct Experiment {
-    pub(crate) tolerance: f64,
-    pub(crate) start_time: f64,
-    pub(crate) stop_time: Option<f64>,
-}
-
-impl Default for Experiment {
-    fn default() -> Self {
-        Self { tolerance: DEFAULT_TOLERANCE, start_time: 0.0, stop_time: None }
-    }
 }
 
 /// The pendulum model of one FMU instance; a clone is its FMU state.
@@ -113,7 +102,11 @@ impl Default for Run {
     fn default() -> Self {
         Self {
             values: Values::start(),
-            experiment: Experiment::default(),
+            experiment: Experiment {
+                tolerance: DEFAULT_TOLERANCE,
+                start_time: 0.0,
+                stop_time: None,
+            },
             simulation: None,
             stale: true,
             terminated: false,
@@ -133,26 +126,6 @@ impl Pendulum {
     pub fn new(interface: Interface, layout: Layout) -> Self {
         let fixed_layout = fixed_layout(interface, layout);
         Self { interface, layout, fixed_layout, run: Run::default() }
-    }
-
-    pub fn setup_experiment(
-        &mut self,
-        ctx: &Context,
-        tolerance: Option<f64>,
-        start_time: f64,
-        stop_time: Option<f64>,
-    ) -> FmiResult {
-        check_experiment(tolerance, start_time, stop_time).map_err(FmiError::error)?;
-        self.run.experiment =
-            Experiment { tolerance: tolerance.unwrap_or(DEFAULT_TOLERANCE), start_time, stop_time };
-        self.run.stale = true;
-        ctx.event(&format!(
-            "experiment: tolerance {} ({}), start {start_time} s, stop {}",
-            self.run.experiment.tolerance,
-            if tolerance.is_some() { "from the master" } else { "default" },
-            stop_time.map_or("undefined".into(), |s| format!("{s} s")),
-        ));
-        Ok(())
     }
 
     /// Parameters from the current values, checked for consistency.
@@ -184,103 +157,60 @@ impl Pendulum {
         Ok(())
     }
 
-    pub fn enter_initialization_mode(&mut self, ctx: &Context) -> FmiResult {
-        self.rebuild()?;
-        ctx.event("entered initialization mode");
-        Ok(())
-    }
-
-    /// Then stepComplete (Co-Simulation) or event mode (Model Exchange: the
-    /// branches from the initial state, held since the rebuild;
-    /// fmi2NewDiscreteStates updates them for set inputs).
-    pub fn exit_initialization_mode(&mut self, ctx: &Context) -> FmiResult {
-        if self.run.stale {
-            self.rebuild()?;
-        }
-        if self.interface == Interface::ModelExchange {
-            // The initial branches from the initial state, which the master may have set in
-            // initialization mode: slack unless stretched beyond the hysteresis.
-            self.current()?.hold_branches();
-        }
-        let p = Parameters::from_values(&self.run.values);
-        ctx.event(&format!(
-            "initialized: l_eq = {} m, l_v0 = {} m, f_natural = {} Hz; {} states, solver {}",
-            p.l_eq(),
-            p.l_v0(),
-            p.f_natural(),
-            self.simulation().state().len(),
-            self.simulation().method().name()
-        ));
-        Ok(())
-    }
-
-    pub fn terminate(&mut self, ctx: &Context) {
-        if let Some(sim) = &self.run.simulation {
-            let s = sim.stats();
-            ctx.event(&format!(
-                "terminated at t = {} s; solver: {} steps accepted, {} rejected, {} RHS evaluations",
-                sim.time(),
-                s.accepted,
-                s.rejected,
-                s.rhs_evals
-            ));
-        }
-    }
-
     /// The simulation, which exists from initialization on.
     pub fn simulation(&self) -> &Simulation {
         self.run.simulation.as_ref().expect("simulation exists after initialization")
     }
 
-    /// `fmi2DoStep`, `fmi3DoStep`; a step the solver cannot complete is discarded (the
-    /// layer moves the instance to its state for it).
-    pub fn do_step(&mut self, _: &Context, t: f64, h: f64) -> FmiResult {
-        let now = self.simulation().time();
-        let stop = self.run.experiment.stop_time;
-        let t_end = check_step(now, t, h, stop).map_err(FmiError::error)?;
-        let sim = self.run.simulation.as_mut().expect("simulation exists after initialization");
-        // Outputs are derived from the state when read (`get`), not here.
-        match sim.advance(t_end) {
-            Ok(()) => Ok(()),
-            Err(e) => {
-                self.run.terminated = true;
-                // The front end adds what the master may do next (FMI 2.0: read the last
-                // successful time; FMI 3.0: the FMU is put back as before the call).
-                let message = format!(
-                    "the step from {} s to {} s was not completed: {e}",
-                    Num(t),
-                    Num(t_end)
-                );
-                Err(FmiError { status: Status::Discard, message })
-            }
+    /// Why `variable` cannot be set to `value` now, if it cannot.
+    fn check_set(&self, ctx: &Context, variable: &Variable, value: f64) -> Result<(), String> {
+        let initializing =
+            matches!(ctx.phase, Phase::Instantiated | Phase::Configuration | Phase::Initialization);
+        check_set(variable, value, initializing, ctx)?;
+        let name = variable.name;
+        if variable.causality == Causality::Parameter {
+            Parameters::check_value(variable.vr, value).map_err(|e| format!("{name} {e}"))?;
         }
+        self.check_set_model_exchange(ctx, variable, value)
     }
 
-    /// The time the last step reached (`fmi2LastSuccessfulTime`, `lastSuccessfulTime`).
-    pub fn last_successful_time(&self) -> f64 {
-        self.simulation().time()
+    /// Carries inputs and tunable parameters set between steps into the
+    /// running simulation: the inputs from their new values, the parameters
+    /// all through [`Simulation::retune`] (the set is checked already).
+    fn apply_to_running_simulation(&mut self, set: &[usize]) {
+        let t = self.simulation().time();
+        let (x, psi) = self.inputs(t, Some(t));
+        let touched =
+            |r| set.iter().any(|&i| VARIABLES[i].kind == Kind::Real && VARIABLES[i].vr == r);
+        let (set_x, set_psi) = (touched(vr::X), touched(vr::PSI));
+        let params = Parameters::from_values(&self.run.values);
+        let sim = self.run.simulation.as_mut().expect("simulation exists after initialization");
+        if set_x {
+            sim.excitation.x = x;
+        }
+        if set_psi {
+            sim.excitation.psi = psi;
+        }
+        sim.retune(&params);
     }
 
-    /// The simulation cannot go on (`fmi2Terminated`).
-    pub fn is_terminated(&self) -> bool {
-        self.run.terminated
+    /// The inputs `x`, `ψ` as set, moving from time `t` with the rates
+    /// given at `given_at`.
+    fn inputs(&self, t: f64, given_at: Option<f64>) -> (LinearInput, LinearInput) {
+        let (rx, rpsi) = self.run.rates.at(given_at);
+        let input = |vr, rate| LinearInput { value: self.run.values.real(vr), rate, t_ref: t };
+        (input(vr::X, rx), input(vr::PSI, rpsi))
     }
+}
 
-    /// Resolves value references of one type to indices into [`VARIABLES`].
-    fn resolve(kind: Kind, vrs: &[u32], indices: &mut Vec<usize>) -> FmiResult {
-        *indices = resolve(VARIABLES, kind, vrs).map_err(FmiError::error)?;
-        Ok(())
-    }
-
-    /// `fmi2GetReal/Integer/Boolean`: values as `f64`; `Err` with `Warning`
-    /// (values valid, with its message, as every warning) when
-    /// `vrs` holds point-mass states of the described layout that a
-    /// Co-Simulation instance running another `n_masses` does not have; they
-    /// read as 0. Masters that read every variable after each step (libcosim
-    /// does) must not be stopped by that.
-    pub fn get(&mut self, ctx: &Context, kind: Kind, vrs: &[u32], out: &mut [f64]) -> FmiResult {
-        let mut indices = Vec::with_capacity(vrs.len());
-        Self::resolve(kind, vrs, &mut indices)?;
+impl F64Scalars for Pendulum {
+    /// Values as `f64`; `Err` with `Warning` (values valid, with its message, as every
+    /// warning) when `vrs` holds point-mass states of the described layout that a
+    /// Co-Simulation instance running another `n_masses` does not have; they read as 0.
+    /// Masters that read every variable after each step (libcosim does) must not be stopped
+    /// by that.
+    fn get_f64(&mut self, ctx: &Context, kind: Kind, vrs: &[u32], out: &mut [f64]) -> FmiResult {
+        let indices = resolve(VARIABLES, kind, vrs).map_err(FmiError::error)?;
         if self.run.stale {
             self.rebuild()?;
         }
@@ -338,22 +268,9 @@ impl Pendulum {
         })
     }
 
-    /// Why `variable` cannot be set to `value` now, if it cannot.
-    fn check_set(&self, ctx: &Context, variable: &Variable, value: f64) -> Result<(), String> {
-        let initializing =
-            matches!(ctx.phase, Phase::Instantiated | Phase::Configuration | Phase::Initialization);
-        check_set(variable, value, initializing, ctx)?;
-        let name = variable.name;
-        if variable.causality == Causality::Parameter {
-            Parameters::check_value(variable.vr, value).map_err(|e| format!("{name} {e}"))?;
-        }
-        self.check_set_model_exchange(ctx, variable, value)
-    }
-
-    /// `fmi2SetReal/Integer/Boolean`: all values are checked before any is set.
-    pub fn set(&mut self, ctx: &Context, kind: Kind, vrs: &[u32], values: &[f64]) -> FmiResult {
-        let mut indices = Vec::with_capacity(vrs.len());
-        Self::resolve(kind, vrs, &mut indices)?;
+    /// All values are checked before any is set.
+    fn set_f64(&mut self, ctx: &Context, kind: Kind, vrs: &[u32], values: &[f64]) -> FmiResult {
+        let indices = resolve(VARIABLES, kind, vrs).map_err(FmiError::error)?;
         for (&i, &value) in indices.iter().zip(values) {
             self.check_set(ctx, &VARIABLES[i], value).map_err(FmiError::error)?;
         }
@@ -368,94 +285,7 @@ impl Pendulum {
         Ok(())
     }
 
-    /// Carries inputs and tunable parameters set between steps into the
-    /// running simulation: the inputs from their new values, the parameters
-    /// all through [`Simulation::retune`] (the set is checked already).
-    fn apply_to_running_simulation(&mut self, set: &[usize]) {
-        let t = self.simulation().time();
-        let (x, psi) = self.inputs(t, Some(t));
-        let touched =
-            |r| set.iter().any(|&i| VARIABLES[i].kind == Kind::Real && VARIABLES[i].vr == r);
-        let (set_x, set_psi) = (touched(vr::X), touched(vr::PSI));
-        let params = Parameters::from_values(&self.run.values);
-        let sim = self.run.simulation.as_mut().expect("simulation exists after initialization");
-        if set_x {
-            sim.excitation.x = x;
-        }
-        if set_psi {
-            sim.excitation.psi = psi;
-        }
-        sim.retune(&params);
-    }
-
-    /// The inputs `x`, `ψ` as set, moving from time `t` with the rates
-    /// given at `given_at`.
-    fn inputs(&self, t: f64, given_at: Option<f64>) -> (LinearInput, LinearInput) {
-        let (rx, rpsi) = self.run.rates.at(given_at);
-        let input = |vr, rate| LinearInput { value: self.run.values.real(vr), rate, t_ref: t };
-        (input(vr::X, rx), input(vr::PSI, rpsi))
-    }
-
-    /// `fmi2SetRealInputDerivatives`: first derivatives of `x` and `ψ`.
-    pub fn set_input_derivatives(
-        &mut self,
-        ctx: &Context,
-        vrs: &[u32],
-        orders: &[i32],
-        rates: &[f64],
-    ) -> FmiResult {
-        let mut new = self.run.rates;
-        for ((&r, &order), &rate) in vrs.iter().zip(orders).zip(rates) {
-            let name = match r {
-                vr::X => "x",
-                vr::PSI => "psi",
-                _ => {
-                    return Err(FmiError::error(format!(
-                    "value reference {r} is not a Real input; the inputs are x ({}) and psi ({})",
-                    vr::X,
-                    vr::PSI
-                )))
-                }
-            };
-            if order != 1 {
-                return Err(FmiError::error(format!(
-                    "order {order} for {name}: only first derivatives are interpolated (order = 1)"
-                )));
-            }
-            if !rate.is_finite() {
-                return Err(FmiError::error(format!(
-                    "the derivative of {name} = {rate} is not finite"
-                )));
-            }
-            *(if r == vr::X { &mut new.x } else { &mut new.psi }) = rate;
-        }
-        match ctx.phase {
-            Phase::Step => {
-                let sim =
-                    self.run.simulation.as_mut().expect("simulation exists after initialization");
-                let t = sim.time();
-                if new.given_at != Some(t) {
-                    // Rates given at an earlier point expire: only those given now apply.
-                    new.x = if vrs.contains(&vr::X) { new.x } else { 0.0 };
-                    new.psi = if vrs.contains(&vr::PSI) { new.psi } else { 0.0 };
-                }
-                new.given_at = Some(t);
-                // From the inputs' present values, so they stay continuous.
-                let from = |u: &LinearInput, rate| LinearInput { value: u.at(t).0, rate, t_ref: t };
-                if vrs.contains(&vr::X) {
-                    sim.excitation.x = from(&sim.excitation.x, new.x);
-                }
-                if vrs.contains(&vr::PSI) {
-                    sim.excitation.psi = from(&sim.excitation.psi, new.psi);
-                }
-                self.run.rates = new;
-            }
-            _ => {
-                new.given_at = None;
-                self.run.rates = new;
-                self.run.stale = true;
-            }
-        }
-        Ok(())
+    fn undeclared(&self, ctx: &Context, ty: VarType, kind: Kind, vrs: &[u32]) -> Option<u32> {
+        variables::undeclared(ctx.layout, ty, kind, vrs)
     }
 }

@@ -4,7 +4,8 @@
 //! mode.
 //!
 //! - Continuous states: φ, ω and the point masses' `[x, y, ẋ, ẏ]`, in the order of the
-//!   front end's model description ([`StateOrder`]: FMI 2.0 per mass, FMI 3.0 per array).
+//!   front end's model description ([`crate::simulation::StateOrder`]: FMI 2.0 per mass,
+//!   FMI 3.0 per array).
 //! - Event indicators: the elongation `l − l0` of every fibre segment
 //!   (`2 (n_masses + 1)`) shifted by the switching hysteresis towards its branch
 //!   (`crate::solver::events::indicator`): a segment turns taut or slack where its
@@ -25,23 +26,11 @@
 //!   (`Pendulum::fixed_layout`); one with arrays (FMI 3.0) sets it in Configuration Mode, and
 //!   its counts follow.
 
-use super::{FmiError, FmiResult, Interface, Pendulum, StateOrder, Status};
+use super::{FmiError, FmiResult, Interface, Pendulum};
 use crate::model_description::{index_of, vr, Causality, Kind, Variable};
 use crate::simulation::Simulation;
 use fmi_export::model::{Context, Phase};
 use std::sync::OnceLock;
-
-/// `Ok` when an array of `n` elements matches the expected count of the instance running
-/// `n_masses`.
-fn check_count(n: usize, expected: usize, what: &str, n_masses: usize) -> FmiResult {
-    if n == expected {
-        return Ok(());
-    }
-    Err(FmiError::error(format!(
-        "{what} = {n}, but this instance has {expected} (n_masses = {n_masses}: 8 n_masses + 2 \
-         continuous states, 2 n_masses + 2 event indicators)"
-    )))
-}
 
 impl Pendulum {
     /// `n_masses` of the values (the layout the simulation is built for). Its slot is looked
@@ -104,87 +93,20 @@ impl Pendulum {
         Ok(self.run.simulation.as_mut().expect("built above"))
     }
 
-    pub fn set_time(&mut self, t: f64) -> FmiResult {
-        if !t.is_finite() {
-            return Err(FmiError::error(format!("time = {t} is not finite")));
+    /// `Ok` when an array of `n` elements (`what` of a call) matches the expected count.
+    pub fn check_count(&self, n: usize, expected: usize, what: &str) -> FmiResult {
+        if n == expected {
+            return Ok(());
         }
-        self.current()?.set_time(t);
-        Ok(())
-    }
-
-    pub fn set_continuous_states(&mut self, order: StateOrder, x: &[f64]) -> FmiResult {
-        check_count(x.len(), self.state_count(), "nx", self.n_masses())?;
-        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
-            return Err(FmiError::error(format!("x[{i}] = {} is not finite", x[i])));
-        }
-        self.current()?.set_continuous_states(order, x);
-        Ok(())
-    }
-
-    pub fn continuous_states(&mut self, order: StateOrder, x: &mut [f64]) -> FmiResult {
-        check_count(x.len(), self.state_count(), "nx", self.n_masses())?;
-        self.current()?.continuous_states(order, x);
-        Ok(())
-    }
-
-    /// `fmi2GetDerivatives`, `fmi3GetContinuousStateDerivatives`: with the branches locked at
-    /// the last event; Discard where they are not finite (the master may retry with a
-    /// smaller step).
-    pub fn derivatives(&mut self, order: StateOrder, dx: &mut [f64]) -> FmiResult {
-        check_count(dx.len(), self.state_count(), "nx", self.n_masses())?;
-        let sim = self.current()?;
-        sim.derivatives(order, dx);
-        if let Some(i) = dx.iter().position(|v| !v.is_finite()) {
-            return Err(FmiError {
-                status: Status::Discard,
-                message: format!(
-                    "the derivative {i} is not finite at t = {} s: the state is outside the \
-                     model's range (diverged motion); reduce the step or the parameters",
-                    sim.time()
-                ),
-            });
-        }
-        Ok(())
-    }
-
-    pub fn event_indicators(&mut self, g: &mut [f64]) -> FmiResult {
-        check_count(g.len(), self.event_indicator_count(), "ni", self.n_masses())?;
-        self.current()?.event_indicators(g);
-        Ok(())
-    }
-
-    /// `fmi2NewDiscreteStates`, `fmi3UpdateDiscreteStates`: switches the segments whose
-    /// indicator changed sign. Nothing else is discrete, so one call converges (no new
-    /// iteration, no time event, states and nominals unchanged).
-    pub fn new_discrete_states(&mut self, ctx: &Context) -> FmiResult {
-        let sim = self.current()?;
-        let switched = sim.update_branches();
-        let t = sim.time();
-        if switched > 0 {
-            ctx.event(&format!("t = {t} s: {switched} fibre segment(s) switched taut/slack"));
-        }
-        Ok(())
-    }
-
-    /// `fmi2CompletedIntegratorStep`: a step event where a held branch
-    /// disagrees with its indicator: a switch the master's root finder has not
-    /// handled yet. That is a double crossing inside its step, or a root it
-    /// located and will handle next (fmpy calls this at each root, before
-    /// fmi2EnterEventMode): the event updates the branches.
-    pub fn completed_integrator_step(&mut self, ctx: &Context) -> FmiResult<(bool, bool)> {
-        let missed = self.current()?.missed_switches();
-        if missed > 0 {
-            let t = self.simulation().time();
-            ctx.event(&format!(
-                "t = {t} s: the held branch of {missed} segment(s) differs from the sign of its \
-                 event indicator: step event"
-            ));
-        }
-        Ok((missed > 0, false))
+        Err(FmiError::error(format!(
+            "{what} = {n}, but this instance has {expected} (n_masses = {}: 8 n_masses + 2 \
+             continuous states, 2 n_masses + 2 event indicators)",
+            self.n_masses()
+        )))
     }
 
     /// `Ok` if `n` is the number of continuous states (`nx` of a call).
     pub fn check_state_count(&self, n: usize) -> FmiResult {
-        check_count(n, self.state_count(), "nx", self.n_masses())
+        self.check_count(n, self.state_count(), "nx")
     }
 }

@@ -16,7 +16,7 @@
 //! - `fibre<f>.elongation_D` and `fibre<f>.elongation`: the event indicators, the elongation
 //!   `l − l0` of the segment at D and of the segments from mass j towards the anchor.
 
-use crate::model_description::{index_of, vr, Kind, Variable, CONTINUOUS_STATES, VARIABLES};
+use crate::model_description::{index_of, vr, Kind, CONTINUOUS_STATES};
 use crate::simulation::{Simulation, StateOrder};
 use fmi_export::model::{Layout, VarType};
 
@@ -50,8 +50,8 @@ include!(concat!(env!("OUT_DIR"), "/fmi3_description.rs"));
 /// A `Float64` variable of a description.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Float64 {
-    /// A `Real` scalar of [`VARIABLES`] (for [`Layout::Scalars`]: any value reference, which
-    /// the scalar table then resolves or refuses).
+    /// A `Real` scalar of [`crate::model_description::VARIABLES`] (for [`Layout::Scalars`]:
+    /// any value reference, which the scalar table then resolves or refuses).
     Scalar,
     /// The independent variable `time`.
     Time,
@@ -105,11 +105,6 @@ pub fn state_order(layout: Layout) -> StateOrder {
 /// (not an array element).
 pub fn scalar(kind: Kind, vr: u32) -> Option<usize> {
     index_of(kind, vr).filter(|_| kind != Kind::Real || !FMI2_ELEMENTS.contains(&vr))
-}
-
-/// The variable of the FMI 2.0 tables behind `index`.
-pub fn variable(index: usize) -> &'static Variable {
-    &VARIABLES[index]
 }
 
 /// The values of `array` for the current state of `sim` (`n_masses` of them).
