@@ -3,10 +3,11 @@
 //! behind the typed Get/Set of [`crate::Model`] ([`F64Scalars`], [`get_as`], [`set_as`],
 //! [`f64_scalar_access!`]), the value references of one call split into the table's scalars
 //! and other variables such as arrays ([`Split`]), the table's variables of given causalities
-//! ([`of_causality`]) and the ranges of stored values ([`check_ranges`]).
+//! ([`of_causality`]) and their derivatives ([`write_derivatives`]), the ranges of stored
+//! values ([`check_ranges`]) and the checks of input derivatives ([`first_derivatives`]).
 
 use crate::model::{Context, VarType};
-use crate::model_description::{index_in, Causality, Kind, Variable};
+use crate::model_description::{index_in, Causality, Kind, Num, Variable};
 use crate::status::{FmiError, FmiResult};
 
 /// The error for a value reference `r` that is no variable of type `ty` in the front end's
@@ -207,6 +208,30 @@ pub fn of_causality(
                 })
         })
         .collect()
+}
+
+/// Copies the derivatives `by_index` (one per variable of `variables`) of the variables at
+/// `indices` to `out`, refusing undefined ones (at time `t`).
+pub fn write_derivatives(
+    variables: &[Variable],
+    by_index: &[f64],
+    indices: &[usize],
+    out: &mut [f64],
+    t: f64,
+) -> FmiResult {
+    for (o, &i) in out.iter_mut().zip(indices) {
+        *o = by_index[i];
+        if !o.is_finite() {
+            return Err(FmiError::error(format!(
+                "the derivative of {} is undefined ({}) at t = {} s for the current state, \
+                 inputs and parameters",
+                variables[i].name,
+                Num(*o),
+                Num(t)
+            )));
+        }
+    }
+    Ok(())
 }
 
 /// `Ok` if every parameter and input of `variables` has a finite value within its range in

@@ -5,29 +5,8 @@
 use super::{FmiError, FmiResult, Num, Pendulum, INPUTS};
 use crate::model_description::{Causality, VARIABLES};
 use crate::simulation::Simulation;
-use fmi_export::model::{Context, Phase};
-use fmi_export::table::{list_inputs, of_causality};
-
-/// `maxOutputDerivativeOrder` of the model description.
-const MAX_OUTPUT_DERIVATIVE_ORDER: i32 = 1;
-
-/// Copies the derivatives `by_slot` of the outputs at `slots` to `out`,
-/// refusing undefined ones.
-fn write_derivatives(by_slot: &[f64], slots: &[usize], out: &mut [f64], t: f64) -> FmiResult {
-    for (o, &i) in out.iter_mut().zip(slots) {
-        *o = by_slot[i];
-        if !o.is_finite() {
-            return Err(FmiError::error(format!(
-                "the derivative of {} is undefined ({}) at t = {} s for the current state, \
-                 inputs and parameters",
-                VARIABLES[i].name,
-                Num(*o),
-                Num(t)
-            )));
-        }
-    }
-    Ok(())
-}
+use fmi_export::model::{Context, Model, Phase};
+use fmi_export::table::{list_inputs, of_causality, write_derivatives};
 
 impl Pendulum {
     /// The simulation the outputs are read from, brought up to date.
@@ -53,14 +32,15 @@ impl Pendulum {
         if let Some((&order, &i)) = orders.iter().zip(&slots).find(|(&o, _)| o != 1) {
             return Err(FmiError::error(format!(
                 "order {order} for {}: this FMU provides the first time derivative of its \
-                 outputs only (order = 1; maxOutputDerivativeOrder = {MAX_OUTPUT_DERIVATIVE_ORDER})",
-                VARIABLES[i].name
+                 outputs only (order = 1; maxOutputDerivativeOrder = {})",
+                VARIABLES[i].name,
+                <Pendulum as Model>::CAPABILITIES.max_output_derivative_order
             )));
         }
         let sim = self.current_simulation()?;
         let mut by_slot = vec![f64::NAN; VARIABLES.len()];
         sim.output_time_derivatives(|slot, d| by_slot[slot] = d);
-        write_derivatives(&by_slot, &slots, out, sim.time())
+        write_derivatives(VARIABLES, &by_slot, &slots, out, sim.time())
     }
 
     /// `fmi2GetDirectionalDerivative`: `dvUnknown = ∂(unknowns)/∂(knowns) dvKnown`
@@ -108,6 +88,6 @@ impl Pendulum {
         sim.output_input_derivatives((direction[0], direction[1]), initial, |slot, d| {
             by_slot[slot] = d
         });
-        write_derivatives(&by_slot, &slots, out, sim.time())
+        write_derivatives(VARIABLES, &by_slot, &slots, out, sim.time())
     }
 }
