@@ -17,6 +17,7 @@ import pathlib
 import re
 import subprocess
 import zipfile
+from concurrent.futures import ThreadPoolExecutor
 
 import fmpy
 import numpy as np
@@ -148,7 +149,15 @@ def run_driver(platform, work):
 
 @pytest.fixture(scope="session")
 def runs(work):
-    return {key: run_driver(platform, work) for key, platform in PLATFORMS.items()}
+    """Every platform's run: the Wine runs one after the other (they share one prefix), beside the
+    others; each run is a process of its own, so the two threads keep two cores busy."""
+    wine = [key for key, platform in PLATFORMS.items() if platform.windows]
+    others = [key for key in PLATFORMS if key not in wine]
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        done = pool.map(lambda keys: {key: run_driver(PLATFORMS[key], work) for key in keys},
+                        (wine, others))
+        results = {key: run for chain in done for key, run in chain.items()}
+    return {key: results[key] for key in PLATFORMS}
 
 
 @pytest.mark.parametrize("key", PLATFORMS)
