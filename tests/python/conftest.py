@@ -24,6 +24,7 @@ import os
 import pathlib
 import pickle
 import shutil
+import types
 
 import numpy as np
 import pytest
@@ -166,10 +167,12 @@ def once_per_run(tmp_path_factory, name: str, compute):
 def point_mass_reference(tmp_path_factory):
     """The paper's point-mass case (reference_point_mass.Params()) over 0-0.5 s on
     the 1 ms grid, DOP853 at rtol 1e-10 (dense output): stored with its provenance
-    (reference_data.py), computed (1-2 min, once per run) only when that is stale."""
+    (reference_data.py), computed (1-2 min, once per run) only when that is stale; its
+    samples as attributes (t, phi, F_v1, F_v2, nfev)."""
     import reference_data
 
-    return once_per_run(tmp_path_factory, "point_mass_reference", reference_data.load)
+    samples = once_per_run(tmp_path_factory, "point_mass_reference", reference_data.PAPER_POINT_MASS.load)
+    return types.SimpleNamespace(**samples)
 
 
 @pytest.fixture(scope="session")

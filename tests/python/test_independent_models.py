@@ -40,6 +40,7 @@ import math
 import numpy as np
 import pytest
 
+import reference_data
 import reference_model as rm
 import reference_point_mass as rpm
 from conftest import REPO_ROOT, accuracy_bound
@@ -195,15 +196,43 @@ def run_fmu(case: Case, fmu_dir, model_description):
     )
 
 
+def reference_run(case: Case, rtol: float = 1e-10, method: str = "DOP853") -> reference_data.Run:
+    """The reference run of the case on its 1 ms grid, stored (reference_data.py): its call is
+    what the samples depend on, so cases that differ only on the FMU's side (the solver, the
+    interface) share one. The loose RK45 run that measures C_case keeps phi only."""
+    call = {
+        "params": repr(reference_params(case)),
+        "x_input": case.x_input,
+        "grid": f"linspace(0, {case.stop}, {grid(case.stop).size})",
+        "rtol": rtol,
+        "method": method,
+    }
+    source = "reference_model.py" if case.n_masses == 0 else "reference_point_mass.py"
+    keep = ("t", "phi", "F_v1", "F_v2", "elongation") if method == "DOP853" else ("t", "phi")
+
+    def compute() -> dict[str, np.ndarray]:
+        out = _reference(case, grid(case.stop), rtol, method)
+        return {name: np.asarray(out[name]) for name in keep}
+
+    return reference_data.Run(source, call, compute)
+
+
+def stored_runs() -> list[reference_data.Run]:
+    """Every reference run of the matrix (reference_data.all_runs)."""
+    runs = [reference_run(case) for case in (*MASSLESS, *POINT_MASS)]
+    loose = [reference_run(case, 1e-6, "RK45") for case in MASSLESS if case.interface != "ModelExchange"]
+    return runs + loose
+
+
 _REFERENCE: dict = {}
 
 
-def run_reference(case: Case, t: np.ndarray, rtol: float = 1e-10, method: str = "DOP853") -> dict:
-    """The reference of the case (cached: the solver cases share one)."""
-    key = (reference_params(case), case.x_input, float(t[-1]), t.size, rtol, method)
-    if key not in _REFERENCE:
-        _REFERENCE[key] = _reference(case, t, rtol, method)
-    return _REFERENCE[key]
+def run_reference(case: Case, rtol: float = 1e-10, method: str = "DOP853") -> dict:
+    """The reference of the case (once per process: the solver cases share one)."""
+    run = reference_run(case, rtol, method)
+    if run.path not in _REFERENCE:
+        _REFERENCE[run.path] = run.load()
+    return _REFERENCE[run.path]
 
 
 def _reference(case: Case, t: np.ndarray, rtol: float, method: str) -> dict:
@@ -251,7 +280,7 @@ def bound_phi(case: Case, ref: dict, t: np.ndarray, mask: np.ndarray) -> tuple[f
         return ME_AMPLIFICATION * TOL_ME, None
     if case.n_masses:
         return accuracy_bound(TOL), None
-    loose = run_reference(case, t, rtol=1e-6, method="RK45")
+    loose = run_reference(case, rtol=1e-6, method="RK45")
     c_case = float(np.max(np.abs(loose["phi"][mask] - ref["phi"][mask]))) / 1e-6
     return max(SCIPY_C, 3.0 * c_case) * TOL, c_case
 
@@ -260,7 +289,7 @@ def check(case: Case, fmu_dir, model_description, report) -> None:
     res = run_fmu(case, fmu_dir, model_description)
     t = res["time"]
     assert np.max(np.abs(t - grid(case.stop))) < 1e-9
-    ref = run_reference(case, t)
+    ref = run_reference(case)
     mask = compared(case, ref)
     bound, c_case = bound_phi(case, ref, t, mask)
     d_phi = float(np.max(np.abs(res["phi"][mask] - ref["phi"][mask])))
