@@ -26,8 +26,9 @@
 
 use super::excitation::Excitation;
 use super::fibre::FibreLaw;
+use super::fibre::Vec2;
 use super::model::Model;
-use super::pendulum::{attachment, gravity_moment, moment};
+use super::pendulum::moment;
 
 /// The chain's arrays for one set of branches, one entry a node or segment,
 /// each [`Self::len`] long (segments padded to whole 4-lane vectors): per node
@@ -136,7 +137,8 @@ fn chain_derivatives(
     let c = buf;
 
     // Nodes: the anchors and D, and the masses, read as two strided runs.
-    let (d, d_rate) = attachment(model.p.d, phi, omega);
+    let sin_phi = sin_cos(phi);
+    let (d, d_rate) = attachment(model.p.d, sin_phi, omega);
     let [(b, b_rate), (anchor_c, c_rate)] = model.anchors(exc, t);
     for (k, (p, v)) in [(0, (b, b_rate)), (n + 1, (d, d_rate)), (2 * n + 2, (anchor_c, c_rate))] {
         (c.x[k], c.y[k], c.vx[k], c.vy[k]) = (p[0], p[1], v[0], v[1]);
@@ -164,22 +166,31 @@ fn chain_derivatives(
             out.copy_from_slice(&[*vx, *vy, ax * inv_m, ay * inv_m - g]);
         }
     }
-    pendulum(model, phi, omega, d, c, dy);
+    pendulum(model, sin_phi.0, omega, d, c, dy);
+}
+
+/// [`super::pendulum::attachment`] from `(sin φ, cos φ)`, computed once for
+/// it and the gravity moment: the same products in the same order (the bits
+/// are tested against the per-fibre walk, which takes `attachment`).
+#[inline(always)]
+pub(super) fn attachment(d: f64, (s, c): (f64, f64), omega: f64) -> (Vec2, Vec2) {
+    ([s * d, c * d], [omega * d * c, -(omega * d * s)])
 }
 
 /// `[φ̇, ω̇]` from the pulls of the two segments at D (eq. 1 with the moments
-/// of [`super::pendulum`]).
+/// of [`super::pendulum`]; the gravity moment is
+/// [`super::pendulum::gravity_moment`]'s `m g (l/2) sin φ`).
 #[inline(always)]
 pub(super) fn pendulum(
     model: &Model,
-    phi: f64,
+    sin_phi: f64,
     omega: f64,
     d: [f64; 2],
     c: &ChainBuffers,
     dy: &mut [f64],
 ) {
     let (n, pend) = (model.layout.n, model.layout.pendulum());
-    let mut torque = gravity_moment(model.p.m, model.p.g, model.p.l, phi);
+    let mut torque = model.p.m * model.p.g * 0.5 * model.p.l * sin_phi;
     torque += moment(d, [-c.px[n], -c.py[n]]);
     torque += moment(d, [c.px[n + 1], c.py[n + 1]]);
     dy[pend] = omega;
@@ -213,6 +224,78 @@ fn segment_pulls(law: &FibreLaw, segments: usize, c: &mut ChainBuffers) {
     }
 }
 
+/// `(sin x, cos x)` for the model's two angles, φ and ωt: every f64
+/// evaluation of the model takes its sines and cosines from here
+/// ([`super::scalar::Scalar`] for `f64`), so that the chain kernel, the
+/// switching functions and the per-fibre walks see the same bits.
+///
+/// Deterministic arithmetic (no fused multiply-add, no table, no libm), so
+/// the result is the same on every CPU and instruction set, which a libm's
+/// CPU-dispatched variants do not promise. Cody–Waite reduction to
+/// `r = x − k π/2`, `|r| <= π/4`, with π/2 in three parts of which the first
+/// two have 33 significant bits (fdlibm's `__ieee754_rem_pio2`): for
+/// `|k| < 2^20`, `k P1` and `k P2` are exact and so is `x − k P1` (Sterbenz),
+/// and the reduced argument is within about one ulp of `r` plus
+/// `|k| · 1.4e-40`. On `[−π/4, π/4]` fdlibm's minimax kernels
+/// (`__kernel_sin`, `__kernel_cos`: polynomial error below 2^−58):
+/// `sin r = r + r³ (S1 + r² (S2 + …))`, `cos r = 1 − r²/2 + r⁴ (C1 + r² (C2 +
+/// …))`, the latter with fdlibm's compensated `1 − r²/2`. For `|x| < 2^19 π/2
+/// ≈ 8.2e5` both results are within half an ulp of 1 (1.1e-16) of glibc's,
+/// itself within an ulp of the exact value (tested below on 400,000 random
+/// arguments, half of them in `|x| < 10`); beyond that,
+/// and for non-finite `x`, libm's `sin_cos`, whose result may then depend on
+/// the libm (ωt reaches 8.2e5 after 36 h at 1 Hz).
+#[inline]
+pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
+    const FRAC_2_PI: f64 = std::f64::consts::FRAC_2_PI;
+    // π/2 = P1 + P2 + P3 + O(1e-40): fdlibm's pio2_1, pio2_2 (33 bits each), pio2_2t.
+    const P1: f64 = 1.57079632673412561417e+00;
+    const P2: f64 = 6.07710050630396597660e-11;
+    const P3: f64 = 2.02226624879595063154e-21;
+    // 1.5 · 2^52: adding it rounds to the nearest integer, which lands in the low mantissa bits.
+    const ROUND: f64 = 6755399441055744.0;
+    const S: [f64; 6] = [
+        -1.66666666666666324348e-01,
+        8.33333333332248946124e-03,
+        -1.98412698298579493134e-04,
+        2.75573137070700676789e-06,
+        -2.50507602534068634195e-08,
+        1.58969099521155010221e-10,
+    ];
+    const C: [f64; 6] = [
+        4.16666666666666019037e-02,
+        -1.38888888888741095749e-03,
+        2.48015872894767294178e-05,
+        -2.75573143513906633035e-07,
+        2.08757232129817482790e-09,
+        -1.13596475577881948265e-11,
+    ];
+    if !(x.abs() < 823_549.0) {
+        return x.sin_cos();
+    }
+    let shifted = x * FRAC_2_PI + ROUND;
+    let k = shifted - ROUND;
+    let quadrant = shifted.to_bits() & 3;
+    let r = ((x - k * P1) - k * P2) - k * P3;
+    let z = r * r;
+    let sin = {
+        let tail = S[1] + z * (S[2] + z * (S[3] + z * (S[4] + z * S[5])));
+        r + z * r * (S[0] + z * tail)
+    };
+    let cos = {
+        let tail = z * (C[0] + z * (C[1] + z * (C[2] + z * (C[3] + z * (C[4] + z * C[5])))));
+        let half = 0.5 * z;
+        let w = 1.0 - half;
+        w + (((1.0 - w) - half) + z * tail)
+    };
+    match quadrant {
+        0 => (sin, cos),
+        1 => (cos, -sin),
+        2 => (-sin, -cos),
+        _ => (-cos, sin),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -230,6 +313,36 @@ mod tests {
         let (mut taut, mut g) = (vec![false; m.switch_count()], vec![0.0; m.switch_count()]);
         m.branches(exc, 0.1, &y, &mut taut, &mut g);
         (y, taut)
+    }
+
+    /// Ulps of 1 between `a` and `b`.
+    fn apart(a: f64, b: f64) -> f64 {
+        (a - b).abs() / f64::EPSILON
+    }
+
+    #[test]
+    fn sin_cos_is_libm_within_half_an_ulp_of_one() {
+        // Dense near the pendulum's angles, sparse out to ωt after hours.
+        let mut worst: f64 = 0.0;
+        let mut r: u64 = 1;
+        for i in 0..400_000 {
+            r = r.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            let u = (r >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+            let x = if i % 2 == 0 { 20.0 * u } else { 1.6e6 * u };
+            let ((s, c), (ls, lc)) = (sin_cos(x), x.sin_cos());
+            worst = worst.max(apart(s, ls)).max(apart(c, lc));
+        }
+        for x in
+            [0.0, -0.0, 1e-300, std::f64::consts::FRAC_PI_4, std::f64::consts::PI, 1e5, 823_548.0]
+        {
+            let ((s, c), (ls, lc)) = (sin_cos(x), x.sin_cos());
+            worst = worst.max(apart(s, ls)).max(apart(c, lc));
+        }
+        eprintln!("sin_cos: {worst} ulps of 1 from libm");
+        assert!(worst <= 0.5, "{worst} ulps of 1");
+        assert!(sin_cos(f64::NAN).0.is_nan() && sin_cos(f64::INFINITY).1.is_nan());
+        assert_eq!(sin_cos(1e7), 1e7f64.sin_cos());
+        assert_eq!(sin_cos(0.0), (0.0, 1.0));
     }
 
     #[test]
@@ -270,7 +383,7 @@ mod tests {
         m.derivatives(&exc, 0.1, &y, &taut, &mut dy);
         let (d, anchors) = m.ends(&exc, 0.1, &y);
         let n = m.layout.n;
-        let mut torque = gravity_moment(p.m, p.g, p.l, y[m.layout.pendulum()]);
+        let mut torque = p.m * p.g * 0.5 * p.l * sin_cos(y[m.layout.pendulum()]).0;
         for (f, &anchor) in anchors.iter().enumerate() {
             let node = |j| m.node(f, j, &y, d, anchor);
             let pull = |j: usize| {

@@ -13,10 +13,9 @@
 
 use std::arch::x86_64::*;
 
-use super::chain::{pendulum, ChainBuffers};
+use super::chain::{attachment, pendulum, sin_cos, ChainBuffers};
 use super::excitation::Excitation;
 use super::model::Model;
-use super::pendulum::attachment;
 
 /// [`Model::derivatives_in`] with AVX2.
 ///
@@ -38,7 +37,8 @@ pub(super) unsafe fn derivatives(
     let (phi, omega) = (state[pend], state[pend + 1]);
 
     // Nodes in chain order, each [x, y, ẋ, ẏ]: B, fibre 1's masses, D, fibre 2's, C.
-    let (d, d_rate) = attachment(model.p.d, phi, omega);
+    let sin_phi = sin_cos(phi);
+    let (d, d_rate) = attachment(model.p.d, sin_phi, omega);
     let [(b, b_rate), (c, c_rate)] = model.anchors(exc, t);
     let nodes = &mut buf.nodes[..4 * len];
     nodes[..4].copy_from_slice(&[b[0], b[1], b_rate[0], b_rate[1]]);
@@ -124,7 +124,7 @@ pub(super) unsafe fn derivatives(
             out.copy_from_slice(&[node[2], node[3], ax * inv_m, ay * inv_m - g]);
         }
     }
-    pendulum(model, phi, omega, d, buf, dy);
+    pendulum(model, sin_phi.0, omega, d, buf, dy);
 }
 
 /// The masses of both fibres from the state (`[0, 4n)` and `[4n + 2,

@@ -66,7 +66,7 @@ impl Scalar for f64 {
     }
     #[inline]
     fn sin_cos(self) -> (Self, Self) {
-        f64::sin_cos(self)
+        super::chain::sin_cos(self)
     }
     #[inline]
     fn is_zero(self) -> bool {
