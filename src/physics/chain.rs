@@ -99,7 +99,7 @@ impl Model {
         assert_eq!(buf.n, self.layout.n, "buffers of another model");
         #[cfg(target_arch = "x86_64")]
         if crate::simd::avx2() {
-            // SAFETY: `avx2()` is true only where the CPU supports AVX2.
+            // SAFETY: `avx2()` is true only where the CPU supports AVX2 and FMA.
             unsafe { super::chain_avx2::derivatives(self, buf, exc, t, y, dy) };
             return switches_from(buf, g);
         }

@@ -7,8 +7,9 @@
 //! in the state's layout: a segment's `[Δx, Δy, Δẋ, Δẏ]` is one vector
 //! difference of its two nodes, four of them are transposed into lanes for
 //! eq. 2, and four masses' `[ẋ, ẏ, ẍ, ÿ]` are assembled from their node
-//! vectors and the accelerations by half-swaps. Masses beyond a multiple of
-//! four take the portable formula. Every arithmetic operation is one of the
+//! vectors and the accelerations by half-swaps; beyond a multiple of four, a
+//! last group of four overlaps the one before (fewer than four masses take
+//! the portable formula). Every arithmetic operation is one of the
 //! portable kernel's, so the bits are the same (tested there).
 
 use std::arch::x86_64::*;
@@ -20,8 +21,8 @@ use super::model::Model;
 /// [`Model::derivatives_in`] with AVX2.
 ///
 /// # Safety
-/// The CPU must support AVX2.
-#[target_feature(enable = "avx2")]
+/// The CPU must support AVX2 and FMA.
+#[target_feature(enable = "avx2,fma")]
 pub(super) unsafe fn derivatives(
     model: &Model,
     buf: &mut ChainBuffers,
@@ -43,7 +44,7 @@ pub(super) unsafe fn derivatives(
     let nodes = &mut buf.nodes[..4 * len];
     nodes[..4].copy_from_slice(&[b[0], b[1], b_rate[0], b_rate[1]]);
     nodes[4 * n + 4..4 * n + 8].copy_from_slice(&[d[0], d[1], d_rate[0], d_rate[1]]);
-    // SAFETY: AVX2, as this function requires.
+    // SAFETY: AVX2 and FMA, as this function requires.
     unsafe { copy_masses(state, nodes, n) };
     nodes[8 * n + 8..8 * n + 12].copy_from_slice(&[c[0], c[1], c_rate[0], c_rate[1]]);
     let nodes = &buf.nodes[..4 * len];
@@ -90,15 +91,20 @@ pub(super) unsafe fn derivatives(
     let (inv_m, g) = (model.inv_mass, model.p.g);
     for (first, from) in [(1, 0), (n + 2, second)] {
         let out = &mut dy[from..from + 4 * n];
-        let whole = n / 4 * 4;
-        // SAFETY: for i + 4 <= whole <= n, the loads read pulls first + i − 1
-        // ..= first + i + 3 <= 2n + 4 <= padded and nodes first + i ..
-        // first + i + 4 <= 2n + 2 < len; the stores write out[4i..4i + 16]
-        // of the 4n entries.
+        // Groups of four masses from the first; where n is not a multiple of
+        // four, one more group ends at the last mass and recomputes a few
+        // masses of the one before it (the same operations on the same
+        // operands: the same bits). Only n < 4 takes the scalar formula.
+        let whole = if n >= 4 { n } else { 0 };
+        let last = (n % 4 != 0 && n >= 4).then_some(n - 4);
+        // SAFETY: for each start i, i + 4 <= whole <= n: the loads read pulls
+        // first + i − 1 ..= first + i + 3 <= 2n + 4 <= padded and nodes
+        // first + i .. first + i + 4 <= 2n + 2 < len; the stores write
+        // out[4i..4i + 16] of the 4n entries.
         unsafe {
             let (inv_m, g) = (_mm256_set1_pd(inv_m), _mm256_set1_pd(g));
-            for group in 0..n / 4 {
-                let (i, k) = (4 * group, first + 4 * group);
+            for i in (0..n / 4).map(|group| 4 * group).chain(last) {
+                let k = first + i;
                 let pull = |p: &[f64], k: usize| _mm256_loadu_pd(p.as_ptr().add(k));
                 let ax = _mm256_mul_pd(_mm256_sub_pd(pull(px, k), pull(px, k - 1)), inv_m);
                 let ay = _mm256_sub_pd(
@@ -116,12 +122,15 @@ pub(super) unsafe fn derivatives(
                 _mm256_storeu_pd(o.add(12), _mm256_permute2f128_pd::<0x31>(node(3), hi));
             }
         }
-        let (px, py) = (&px[first + whole - 1..first + n], &py[first + whole - 1..first + n]);
-        let rest =
-            out[4 * whole..].chunks_exact_mut(4).zip(nodes[4 * (first + whole)..].chunks_exact(4));
-        for (i, (out, node)) in rest.enumerate() {
-            let (ax, ay) = (px[i + 1] - px[i], py[i + 1] - py[i]);
-            out.copy_from_slice(&[node[2], node[3], ax * inv_m, ay * inv_m - g]);
+        if whole < n {
+            let (px, py) = (&px[first + whole - 1..first + n], &py[first + whole - 1..first + n]);
+            let rest = out[4 * whole..].chunks_exact_mut(4);
+            for (i, (out, node)) in
+                rest.zip(nodes[4 * (first + whole)..].chunks_exact(4)).enumerate()
+            {
+                let (ax, ay) = (px[i + 1] - px[i], py[i + 1] - py[i]);
+                out.copy_from_slice(&[node[2], node[3], ax * inv_m, ay * inv_m - g]);
+            }
         }
     }
     pendulum(model, sin_phi.0, omega, d, buf, dy);
@@ -132,7 +141,7 @@ pub(super) unsafe fn derivatives(
 /// both fibres in one loop (which keeps the compiler from calling `memcpy`,
 /// whose `rep movsb` would cost more instructions than the moves).
 #[inline]
-#[target_feature(enable = "avx2")]
+#[target_feature(enable = "avx2,fma")]
 unsafe fn copy_masses(state: &[f64], nodes: &mut [f64], n: usize) {
     let (from, to) = (&state[..8 * n + 2], &mut nodes[..8 * n + 8]);
     // SAFETY: for i < n, lanes 4i..4i + 4 and 4n + 2 + 4i.. of the 8n + 2
@@ -149,9 +158,9 @@ unsafe fn copy_masses(state: &[f64], nodes: &mut [f64], n: usize) {
 /// The 4×4 transpose: lane `j` of result `i` is lane `i` of `rows[j]`.
 ///
 /// # Safety
-/// The CPU must support AVX2.
+/// The CPU must support AVX2 and FMA.
 #[inline]
-#[target_feature(enable = "avx2")]
+#[target_feature(enable = "avx2,fma")]
 unsafe fn transpose(rows: [__m256d; 4]) -> [__m256d; 4] {
     // SAFETY: register operations only, on a CPU with AVX2. (Rust 1.87 made
     // them safe where the feature is enabled; the block is for older ones.)

@@ -175,41 +175,65 @@ fn stages<S: OdeSystem>(
     let n = y.len();
     let [k1, k2, k3, k4, k5, k6, k7] = m.k.each_mut().map(|k| &mut k[..n]);
     let (s, y_new) = (&mut m.stage[..n], &mut m.y_new[..n]);
-    // Explicit loops over equal-length slices: bounds checks vanish and
-    // the stage sums vectorise.
+    // Each combination `y + h Σ a_j k_j` as `y + Σ (h a_j) k_j`, the sum by
+    // fused multiply-adds ([`f64::mul_add`]: correctly rounded, so the same
+    // bits in every version of `multiversion!`; one rounding per term where
+    // the unfused sum has two, and `y`, the largest term, added last as
+    // before). Explicit loops over equal-length slices: bounds checks vanish
+    // and the loops vectorise.
+    let [a21, a31, a32] = [A21, A31, A32].map(|a| h * a);
     for i in 0..n {
-        s[i] = y[i] + h * A21 * k1[i];
+        s[i] = y[i] + a21 * k1[i];
     }
     sys.rhs(t + C2 * h, s, k2);
     for i in 0..n {
-        s[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
+        s[i] = y[i] + a32.mul_add(k2[i], a31 * k1[i]);
     }
     sys.rhs(t + C3 * h, s, k3);
+    let [a41, a42, a43] = [A41, A42, A43].map(|a| h * a);
     for i in 0..n {
-        s[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
+        s[i] = y[i] + a43.mul_add(k3[i], a42.mul_add(k2[i], a41 * k1[i]));
     }
     sys.rhs(t + C4 * h, s, k4);
+    let [a51, a52, a53, a54] = [A51, A52, A53, A54].map(|a| h * a);
     for i in 0..n {
-        s[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
+        let sum = a54.mul_add(k4[i], a53.mul_add(k3[i], a52.mul_add(k2[i], a51 * k1[i])));
+        s[i] = y[i] + sum;
     }
     sys.rhs(t + C5 * h, s, k5);
+    let [a61, a62, a63, a64, a65] = [A61, A62, A63, A64, A65].map(|a| h * a);
     for i in 0..n {
-        s[i] = y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
+        let sum = a63.mul_add(k3[i], a62.mul_add(k2[i], a61 * k1[i]));
+        s[i] = y[i] + a65.mul_add(k5[i], a64.mul_add(k4[i], sum));
     }
     sys.rhs(t + h, s, k6);
+    let [a71, a73, a74, a75, a76] = [A71, A73, A74, A75, A76].map(|a| h * a);
     for i in 0..n {
-        y_new[i] = y[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
+        let sum = a75.mul_add(k5[i], a74.mul_add(k4[i], a73.mul_add(k3[i], a71 * k1[i])));
+        y_new[i] = y[i] + a76.mul_add(k6[i], sum);
     }
     sys.rhs_and_switches(t + h, y_new, k7, g_end);
     // The squared scaled errors into the free stage buffer (a vector loop),
-    // then their sum in index order (a sequential one).
+    // then their sum in four interleaved partial sums (a vector of them).
     let tol = m.tol;
+    let [e1, e3, e4, e5, e6, e7] = [E1, E3, E4, E5, E6, E7].map(|e| h * e);
     for i in 0..n {
-        let e = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
-        let scale = tol.atol + tol.rtol * y[i].abs().max(y_new[i].abs());
+        let e = e4.mul_add(k4[i], e3.mul_add(k3[i], e1 * k1[i]));
+        let e = e7.mul_add(k7[i], e6.mul_add(k6[i], e5.mul_add(k5[i], e)));
+        let scale = tol.rtol.mul_add(y[i].abs().max(y_new[i].abs()), tol.atol);
         s[i] = (e / scale) * (e / scale);
     }
-    let sum = s.iter().fold(0.0, |sum, w| sum + w);
+    let mut partial = [0.0; 4];
+    let (whole, rest) = s.split_at(n / 4 * 4);
+    for chunk in whole.chunks_exact(4) {
+        for (p, w) in partial.iter_mut().zip(chunk) {
+            *p += w;
+        }
+    }
+    for (p, w) in partial.iter_mut().zip(rest) {
+        *p += w;
+    }
+    let sum = (partial[0] + partial[1]) + (partial[2] + partial[3]);
     // A non-finite stage reaches `sum` through the error weights (E7 ≠ 0
     // covers k7, whose values the next step reuses).
     (sum / n as f64).sqrt()
