@@ -114,10 +114,14 @@ impl Model {
 fn switches_from(buf: &mut ChainBuffers, g: Option<&mut [f64]>) {
     let Some(g) = g else { return };
     let n = buf.n;
-    let elongation = &buf.elongation[..2 * n + 2];
-    let g = &mut g[..2 * n + 2];
-    for (s, e) in elongation.iter().enumerate() {
-        g[if s <= n { n - s } else { s }] = *e;
+    // Chain segments 0..=n are fibre 1's n..=0 (reversed), the rest fibre 2's in order.
+    let (one, two) = buf.elongation[..2 * n + 2].split_at(n + 1);
+    let (g_one, g_two) = g[..2 * n + 2].split_at_mut(n + 1);
+    for (g, e) in g_one.iter_mut().zip(one.iter().rev()) {
+        *g = *e;
+    }
+    for (g, e) in g_two.iter_mut().zip(two) {
+        *g = *e;
     }
 }
 

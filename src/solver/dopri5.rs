@@ -220,7 +220,10 @@ fn stages<S: OdeSystem>(
     for i in 0..n {
         let e = e4.mul_add(k4[i], e3.mul_add(k3[i], e1 * k1[i]));
         let e = e7.mul_add(k7[i], e6.mul_add(k6[i], e5.mul_add(k5[i], e)));
-        let scale = tol.rtol.mul_add(y[i].abs().max(y_new[i].abs()), tol.atol);
+        // `max` by a comparison (one vmaxpd): the same for finite values,
+        // and a NaN `y_new` makes the estimate NaN, which rejects the step.
+        let (a, b) = (y[i].abs(), y_new[i].abs());
+        let scale = tol.rtol.mul_add(if b > a { b } else { a }, tol.atol);
         s[i] = (e / scale) * (e / scale);
     }
     let mut partial = [0.0; 4];
