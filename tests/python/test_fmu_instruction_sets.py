@@ -1,7 +1,9 @@
 """The packaged FMU's portable fallback: its hot loops exist twice, for the
-target's baseline and for AVX2 (src/simd.rs), and `FIBRE_PENDULUM_SIMD=portable`
-keeps the baseline on any CPU. Both versions perform the same IEEE
-operations, so a run of the default case returns the same bits either way.
+target's baseline and for AVX2 with FMA (src/simd.rs), and
+`FIBRE_PENDULUM_SIMD=portable` keeps the baseline on any CPU. Both versions
+perform the same IEEE operations (their fused multiply-adds correctly rounded
+in both: an instruction in one, libm's fma in the other), so a run of the
+default case returns the same bits either way.
 
 Each run is a process of its own: the choice is made at the library's first
 call and kept."""
