@@ -250,6 +250,8 @@ fn segment_pulls(law: &FibreLaw, segments: usize, c: &mut ChainBuffers) {
 /// and for non-finite `x`, libm's `sin_cos`, whose result may then depend on
 /// the libm (ωt reaches 8.2e5 after 36 h at 1 Hz).
 #[inline]
+// fdlibm's constants as published (they round to the intended doubles).
+#[allow(clippy::excessive_precision)]
 pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
     const FRAC_2_PI: f64 = std::f64::consts::FRAC_2_PI;
     // π/2 = P1 + P2 + P3 + O(1e-40): fdlibm's pio2_1, pio2_2 (33 bits each), pio2_2t.
@@ -274,7 +276,7 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
         2.08757232129817482790e-09,
         -1.13596475577881948265e-11,
     ];
-    if !(x.abs() < 823_549.0) {
+    if x.is_nan() || x.abs() >= 823_549.0 {
         return x.sin_cos();
     }
     let shifted = x * FRAC_2_PI + ROUND;
