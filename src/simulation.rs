@@ -67,8 +67,9 @@ pub struct Simulation {
     /// The state vector's offsets in the masters' orders ([`StateOrder`]: per mass, per
     /// array), once: Model Exchange permutes with them at every call.
     orders: [Vec<usize>; 2],
-    /// The chain's arrays for the right-hand side evaluations the FMI calls ask for
-    /// ([`Self::state_derivatives`]), kept rather than allocated at each call.
+    /// The chain's arrays for the right-hand side evaluations, the solver's
+    /// ([`Rhs`]) and those the FMI calls ask for ([`Self::state_derivatives`]),
+    /// kept rather than allocated at each call.
     chain: Scratch<ChainBuffers>,
 }
 

@@ -249,6 +249,7 @@ impl Model {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::physics::chain::ChainBuffers;
     use crate::physics::parameters::Parameters;
     use crate::simulation::Rhs;
     use crate::solver::test_systems::Rng;
@@ -470,7 +471,8 @@ mod tests {
     ) {
         loop {
             let taut = branches(m, exc, *t, y);
-            let sys = Rhs::new(m, exc, &taut);
+            let buffers = std::cell::RefCell::new(ChainBuffers::new(m.layout.n, &taut));
+            let sys = Rhs::new(m, exc, &taut, &buffers);
             if step(&sys, t, y).unwrap() == Outcome::Reached {
                 assert_eq!(*t, t_end);
                 return;

@@ -38,7 +38,7 @@ impl Simulation {
         loop {
             // Inputs may have jumped since the last call: branches from the state.
             self.select_branches();
-            let rhs = Rhs::new(&self.model, &self.excitation, &self.taut);
+            let rhs = Rhs::new(&self.model, &self.excitation, &self.taut, &self.chain.0);
             let before = self.solver.get().stats();
             let outcome = self
                 .solver

@@ -15,13 +15,21 @@ pub(crate) struct Rhs<'a> {
     pub(crate) excitation: &'a Excitation,
     pub(crate) taut: &'a [bool],
     /// The chain's arrays with the branches `taut`, reused by every
-    /// evaluation ([`Model::derivatives_in`]).
-    buffers: RefCell<ChainBuffers>,
+    /// evaluation ([`Model::derivatives_in`]) and kept by the caller across
+    /// switches (no allocation per `integrate` call).
+    buffers: &'a RefCell<ChainBuffers>,
 }
 
 impl<'a> Rhs<'a> {
-    pub(crate) fn new(model: &'a Model, excitation: &'a Excitation, taut: &'a [bool]) -> Self {
-        let buffers = RefCell::new(ChainBuffers::new(model.layout().n, taut));
+    /// The system on the branches `taut`, evaluated in `buffers` (made by
+    /// [`ChainBuffers::new`] for `model`), which take these branches.
+    pub(crate) fn new(
+        model: &'a Model,
+        excitation: &'a Excitation,
+        taut: &'a [bool],
+        buffers: &'a RefCell<ChainBuffers>,
+    ) -> Self {
+        buffers.borrow_mut().set_branches(taut);
         Self { model, excitation, taut, buffers }
     }
 }
