@@ -132,19 +132,7 @@ impl Banded {
     /// Factorises `P A = L U` in place (LAPACK `dgbtf2`). On a zero pivot the
     /// contents are unusable and the error names the column.
     pub fn lu_factor(&mut self) -> Result<(), Singular> {
-        // Fixed-length inner loops for the common lower bandwidths let the
-        // compiler unroll and vectorise them (5x fewer instructions at kl = 7).
-        match self.kl {
-            1 => self.factor::<1>(true),
-            2 => self.factor::<2>(true),
-            3 => self.factor::<3>(true),
-            4 => self.factor::<4>(true),
-            5 => self.factor::<5>(true),
-            6 => self.factor::<6>(true),
-            7 => self.factor::<7>(true),
-            8 => self.factor::<8>(true),
-            _ => self.factor::<1>(false),
-        }
+        lu_factor(self)
     }
 
     /// [`Self::lu_factor`] with `kl = KL` when `fixed`, any `kl` otherwise.
@@ -221,15 +209,7 @@ impl Banded {
     /// Solves `A x = b` in place with the factors of [`Self::lu_factor`]
     /// (LAPACK `dgbtrs`, no transpose).
     pub fn solve(&self, b: &mut [f64]) {
-        match (self.kl, self.kl + self.ku) {
-            (1, 2) => self.solve_with::<1, 2>(b, true),
-            (2, 4) => self.solve_with::<2, 4>(b, true),
-            (3, 6) => self.solve_with::<3, 6>(b, true),
-            (4, 8) => self.solve_with::<4, 8>(b, true),
-            (5, 9) => self.solve_with::<5, 9>(b, true),
-            (7, 12) => self.solve_with::<7, 12>(b, true),
-            _ => self.solve_with::<1, 1>(b, false),
-        }
+        solve(self, b)
     }
 
     /// [`Self::solve`] with `kl = KL`, `kl + ku = KV` when `fixed`. U's
@@ -279,6 +259,56 @@ impl Banded {
             }
         }
     }
+}
+
+crate::simd::multiversion! {
+/// [`Banded::lu_factor`] in the versions of [`crate::simd`].
+fn lu_factor(a: &mut Banded) -> Result<(), Singular> {
+    a.factor_any()
+}
+}
+
+impl Banded {
+    /// [`Banded::lu_factor`] in the caller's instruction set: fixed-length
+    /// inner loops for the common lower bandwidths let the compiler unroll and
+    /// vectorise them (5x fewer instructions at kl = 7).
+    #[inline(always)]
+    fn factor_any(&mut self) -> Result<(), Singular> {
+        let a = self;
+        match a.kl {
+        1 => a.factor::<1>(true),
+        2 => a.factor::<2>(true),
+        3 => a.factor::<3>(true),
+        4 => a.factor::<4>(true),
+        5 => a.factor::<5>(true),
+        6 => a.factor::<6>(true),
+        7 => a.factor::<7>(true),
+        8 => a.factor::<8>(true),
+        _ => a.factor::<1>(false),
+    }
+    }
+
+    /// [`Banded::solve`] in the caller's instruction set.
+    #[inline(always)]
+    fn solve_any(&self, b: &mut [f64]) {
+        let a = self;
+        match (a.kl, a.kl + a.ku) {
+            (1, 2) => a.solve_with::<1, 2>(b, true),
+            (2, 4) => a.solve_with::<2, 4>(b, true),
+            (3, 6) => a.solve_with::<3, 6>(b, true),
+            (4, 8) => a.solve_with::<4, 8>(b, true),
+            (5, 9) => a.solve_with::<5, 9>(b, true),
+            (7, 12) => a.solve_with::<7, 12>(b, true),
+            _ => a.solve_with::<1, 1>(b, false),
+        }
+    }
+}
+
+crate::simd::multiversion! {
+/// [`Banded::solve`] in the versions of [`crate::simd`].
+fn solve(a: &Banded, b: &mut [f64]) {
+    a.solve_any(b)
+}
 }
 
 /// Solves `(αI − J) x = b` when the system is a first-order form of a
@@ -397,48 +427,61 @@ impl SecondOrder {
 
     /// Forms and factorises the reduced matrix of `αI − jac` (`α > 0`).
     pub fn factor(&mut self, jac: &Banded, alpha: f64) -> Result<(), Singular> {
-        self.alpha = alpha;
-        let (s, k, j) = (&mut self.s.data, &mut self.k, &jac.data);
-        for &(at, ji) in &self.k_from_jac {
-            k[at] = j[ji];
-        }
-        s.fill(0.0);
-        for &(si, ji) in &self.s_from_jac {
-            s[si] = -alpha * j[ji];
-        }
-        for &(si, at) in &self.s_from_k {
-            s[si] -= k[at];
-        }
-        for &si in &self.s_diag {
-            s[si] += alpha * alpha;
-        }
-        self.s.lu_factor()
+        reduced_factor(self, jac, alpha)
     }
 
     /// Solves `(αI − J) x = b` in place with the factors of [`Self::factor`].
     pub fn solve(&mut self, b: &mut [f64]) {
-        let (m, w, kl, alpha) = (self.pos.len(), self.w, self.kl, self.alpha);
-        for (q, &p) in self.q[kl..kl + m].iter_mut().zip(&self.pos) {
-            *q = b[p];
-        }
-        for (r, &v) in self.r.iter_mut().zip(&self.vel) {
-            *r = alpha * b[v];
-        }
-        // K b_q diagonal by diagonal: independent rows, no long sum chains.
-        for t in 0..w {
-            let (k, q) = (&self.k[t * m..(t + 1) * m], &self.q[t..t + m]);
-            for ((r, k), q) in self.r.iter_mut().zip(k).zip(q) {
-                *r += k * q;
-            }
-        }
-        self.s.solve(&mut self.r);
-        let inv = 1.0 / alpha;
-        for a in 0..m {
-            let dv = self.r[a];
-            b[self.pos[a]] = (b[self.pos[a]] + dv) * inv;
-            b[self.vel[a]] = dv;
+        reduced_solve(self, b)
+    }
+}
+
+crate::simd::multiversion! {
+/// [`SecondOrder::factor`] in the versions of [`crate::simd`].
+fn reduced_factor(so: &mut SecondOrder, jac: &Banded, alpha: f64) -> Result<(), Singular> {
+    so.alpha = alpha;
+    let (s, k, j) = (&mut so.s.data, &mut so.k, &jac.data);
+    for &(at, ji) in &so.k_from_jac {
+        k[at] = j[ji];
+    }
+    s.fill(0.0);
+    for &(si, ji) in &so.s_from_jac {
+        s[si] = -alpha * j[ji];
+    }
+    for &(si, at) in &so.s_from_k {
+        s[si] -= k[at];
+    }
+    for &si in &so.s_diag {
+        s[si] += alpha * alpha;
+    }
+    so.s.factor_any()
+}
+}
+
+crate::simd::multiversion! {
+/// [`SecondOrder::solve`] in the versions of [`crate::simd`].
+fn reduced_solve(so: &mut SecondOrder, b: &mut [f64]) {
+    let (m, w, kl, alpha) = (so.pos.len(), so.w, so.kl, so.alpha);
+    for (q, &p) in so.q[kl..kl + m].iter_mut().zip(&so.pos) {
+        *q = b[p];
+    }
+    for (r, &v) in so.r.iter_mut().zip(&so.vel) {
+        *r = alpha * b[v];
+    }
+    // K b_q diagonal by diagonal: independent rows, no long sum chains.
+    for t in 0..w {
+        let (k, q) = (&so.k[t * m..(t + 1) * m], &so.q[t..t + m]);
+        for ((r, k), q) in so.r.iter_mut().zip(k).zip(q) {
+            *r += k * q;
         }
     }
+    so.s.solve_any(&mut so.r);
+    let inv = 1.0 / alpha;
+    for ((&p, &v), &dv) in so.pos.iter().zip(&so.vel).zip(&so.r) {
+        b[p] = (b[p] + dv) * inv;
+        b[v] = dv;
+    }
+}
 }
 
 #[cfg(test)]

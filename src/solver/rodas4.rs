@@ -303,91 +303,7 @@ impl Rodas4Method {
     /// estimate (not finite when `y_1` or the estimate is not, or when
     /// `I/(hγ) − J` is singular).
     fn step<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64], h: f64, st: &mut Stats) -> f64 {
-        let alpha = 1.0 / (h * GAMMA);
-        let factored = match &mut self.second {
-            Some(reduced) => reduced.factor(&self.jac, alpha),
-            None => {
-                self.lu.assign_shifted(&self.jac, -1.0, alpha);
-                self.lu.lu_factor()
-            }
-        };
-        if factored.is_err() {
-            return f64::INFINITY;
-        }
-        st.rhs_evals += 5;
-        let n = y.len();
-        let [k1, k2, k3, k4, k5, k6] = self.k.each_mut().map(|k| &mut k[..n]);
-        let (s, w, f0, ft) =
-            (&mut self.stage[..n], &mut self.work[..n], &self.f0[..n], &self.ft[..n]);
-        let (full, second) = (&self.lu, &mut self.second);
-        let mut solve = |b: &mut [f64]| match second {
-            Some(reduced) => reduced.solve(b),
-            None => full.solve(b),
-        };
-        let hi = 1.0 / h;
-        // Stage 1.
-        for i in 0..n {
-            k1[i] = f0[i] + h * D1 * ft[i];
-        }
-        solve(k1);
-        // Stage 2.
-        for i in 0..n {
-            s[i] = y[i] + A21 * k1[i];
-        }
-        sys.rhs(t + C2 * h, s, w);
-        for i in 0..n {
-            k2[i] = w[i] + hi * C21 * k1[i] + h * D2 * ft[i];
-        }
-        solve(k2);
-        // Stage 3.
-        for i in 0..n {
-            s[i] = y[i] + A31 * k1[i] + A32 * k2[i];
-        }
-        sys.rhs(t + C3 * h, s, w);
-        for i in 0..n {
-            k3[i] = w[i] + hi * (C31 * k1[i] + C32 * k2[i]) + h * D3 * ft[i];
-        }
-        solve(k3);
-        // Stage 4.
-        for i in 0..n {
-            s[i] = y[i] + A41 * k1[i] + A42 * k2[i] + A43 * k3[i];
-        }
-        sys.rhs(t + C4 * h, s, w);
-        for i in 0..n {
-            k4[i] = w[i] + hi * (C41 * k1[i] + C42 * k2[i] + C43 * k3[i]) + h * D4 * ft[i];
-        }
-        solve(k4);
-        // Stage 5 (c_5 = 1, d_5 = 0).
-        for i in 0..n {
-            s[i] = y[i] + A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i];
-        }
-        sys.rhs(t + h, s, w);
-        for i in 0..n {
-            k5[i] = w[i] + hi * (C51 * k1[i] + C52 * k2[i] + C53 * k3[i] + C54 * k4[i]);
-        }
-        solve(k5);
-        // Stage 6: its argument is the embedded solution.
-        for i in 0..n {
-            s[i] += k5[i];
-        }
-        sys.rhs(t + h, s, w);
-        for i in 0..n {
-            k6[i] =
-                w[i] + hi * (C61 * k1[i] + C62 * k2[i] + C63 * k3[i] + C64 * k4[i] + C65 * k5[i]);
-        }
-        solve(k6);
-        let mut sum = 0.0;
-        for i in 0..n {
-            s[i] += k6[i];
-            let scale = self.tol.atol + self.tol.rtol * y[i].abs().max(s[i].abs());
-            sum += (k6[i] / scale) * (k6[i] / scale);
-        }
-        let err = (sum / n as f64).sqrt();
-        if s.iter().all(|v| v.is_finite()) {
-            err
-        } else {
-            f64::INFINITY
-        }
+        stages(self, sys, t, y, h, st)
     }
 
     /// The state at `t + θh` of the step just taken from `y` (to `y_1` in
@@ -403,6 +319,104 @@ impl Rodas4Method {
             out[i] = th1 * y[i] + theta * (y1[i] + th1 * (c3 + theta * c4));
         }
     }
+}
+
+crate::simd::multiversion! {
+/// [`Rodas4Method::step`] in the versions of [`crate::simd`].
+fn stages<S: OdeSystem>(
+    m: &mut Rodas4Method,
+    sys: &S,
+    t: f64,
+    y: &[f64],
+    h: f64,
+    st: &mut Stats,
+) -> f64 {
+    let alpha = 1.0 / (h * GAMMA);
+    let factored = match &mut m.second {
+        Some(reduced) => reduced.factor(&m.jac, alpha),
+        None => {
+            m.lu.assign_shifted(&m.jac, -1.0, alpha);
+            m.lu.lu_factor()
+        }
+    };
+    if factored.is_err() {
+        return f64::INFINITY;
+    }
+    st.rhs_evals += 5;
+    let n = y.len();
+    let [k1, k2, k3, k4, k5, k6] = m.k.each_mut().map(|k| &mut k[..n]);
+    let (s, w, f0, ft) =
+        (&mut m.stage[..n], &mut m.work[..n], &m.f0[..n], &m.ft[..n]);
+    let (full, second) = (&m.lu, &mut m.second);
+    let mut solve = |b: &mut [f64]| match second {
+        Some(reduced) => reduced.solve(b),
+        None => full.solve(b),
+    };
+    let hi = 1.0 / h;
+    // Stage 1.
+    for i in 0..n {
+        k1[i] = f0[i] + h * D1 * ft[i];
+    }
+    solve(k1);
+    // Stage 2.
+    for i in 0..n {
+        s[i] = y[i] + A21 * k1[i];
+    }
+    sys.rhs(t + C2 * h, s, w);
+    for i in 0..n {
+        k2[i] = w[i] + hi * C21 * k1[i] + h * D2 * ft[i];
+    }
+    solve(k2);
+    // Stage 3.
+    for i in 0..n {
+        s[i] = y[i] + A31 * k1[i] + A32 * k2[i];
+    }
+    sys.rhs(t + C3 * h, s, w);
+    for i in 0..n {
+        k3[i] = w[i] + hi * (C31 * k1[i] + C32 * k2[i]) + h * D3 * ft[i];
+    }
+    solve(k3);
+    // Stage 4.
+    for i in 0..n {
+        s[i] = y[i] + A41 * k1[i] + A42 * k2[i] + A43 * k3[i];
+    }
+    sys.rhs(t + C4 * h, s, w);
+    for i in 0..n {
+        k4[i] = w[i] + hi * (C41 * k1[i] + C42 * k2[i] + C43 * k3[i]) + h * D4 * ft[i];
+    }
+    solve(k4);
+    // Stage 5 (c_5 = 1, d_5 = 0).
+    for i in 0..n {
+        s[i] = y[i] + A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i];
+    }
+    sys.rhs(t + h, s, w);
+    for i in 0..n {
+        k5[i] = w[i] + hi * (C51 * k1[i] + C52 * k2[i] + C53 * k3[i] + C54 * k4[i]);
+    }
+    solve(k5);
+    // Stage 6: its argument is the embedded solution.
+    for i in 0..n {
+        s[i] += k5[i];
+    }
+    sys.rhs(t + h, s, w);
+    for i in 0..n {
+        k6[i] =
+            w[i] + hi * (C61 * k1[i] + C62 * k2[i] + C63 * k3[i] + C64 * k4[i] + C65 * k5[i]);
+    }
+    solve(k6);
+    let mut sum = 0.0;
+    for i in 0..n {
+        s[i] += k6[i];
+        let scale = m.tol.atol + m.tol.rtol * y[i].abs().max(s[i].abs());
+        sum += (k6[i] / scale) * (k6[i] / scale);
+    }
+    let err = (sum / n as f64).sqrt();
+    if s.iter().all(|v| v.is_finite()) {
+        err
+    } else {
+        f64::INFINITY
+    }
+}
 }
 
 #[cfg(test)]
