@@ -95,6 +95,20 @@ impl Model {
         }
     }
 
+    /// The band of the accelerations in the `(position, velocity)` pairs of
+    /// [`Self::velocity_of`], numbered by position index (fibre 1's masses
+    /// `n..1` as `[x, y]`, φ, fibre 2's `1..n`): a mass's pairs couple to
+    /// its neighbours' (`x` of one to `y` of the next: three pairs away), the
+    /// pendulum's to the first masses (two away). `(3, 3)` for `n >= 2`,
+    /// where [`Self::jacobian_bandwidth`]'s `(7, 5)` implies `(4, 4)`.
+    pub fn reduced_bandwidth(&self) -> (usize, usize) {
+        match self.layout.n {
+            0 => (0, 0),
+            1 => (2, 2),
+            _ => (3, 3),
+        }
+    }
+
     /// The velocity state of position state `i` (`f_i = y_v`), `None` for
     /// velocities: `[x, y] → [ẋ, ẏ]` of each mass, `φ → ω`.
     pub fn velocity_of(&self, i: usize) -> Option<usize> {
@@ -411,6 +425,18 @@ mod tests {
                 }
             }
             assert_eq!((kl, ku), band, "n = {n}: the band is tight");
+            // The pairs' band, in position order.
+            let pairs: Vec<_> = (0..len).filter_map(|i| Some((i, m.velocity_of(i)?))).collect();
+            let (mut rl, mut ru) = (0, 0);
+            for (a, &(_, va)) in pairs.iter().enumerate() {
+                for (b, &(qb, vb)) in pairs.iter().enumerate() {
+                    if full.get(va, qb) != 0.0 || full.get(va, vb) != 0.0 {
+                        rl = rl.max(a.saturating_sub(b));
+                        ru = ru.max(b.saturating_sub(a));
+                    }
+                }
+            }
+            assert_eq!((rl, ru), m.reduced_bandwidth(), "n = {n}: the pairs' band is tight");
             // ... and it fits a Banded of exactly that band.
             let mut tight = Banded::new(len, band.0, band.1);
             m.jacobian(&exc, 0.1, &y, &taut, &mut tight);

@@ -59,6 +59,10 @@ impl OdeSystem for Rhs<'_> {
         self.model.velocity_of(i)
     }
 
+    fn reduced_bandwidth(&self) -> Option<(usize, usize)> {
+        Some(self.model.reduced_bandwidth())
+    }
+
     fn switch_count(&self) -> usize {
         self.model.switch_count()
     }

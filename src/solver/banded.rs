@@ -276,16 +276,16 @@ impl Banded {
     fn factor_any(&mut self) -> Result<(), Singular> {
         let a = self;
         match a.kl {
-        1 => a.factor::<1>(true),
-        2 => a.factor::<2>(true),
-        3 => a.factor::<3>(true),
-        4 => a.factor::<4>(true),
-        5 => a.factor::<5>(true),
-        6 => a.factor::<6>(true),
-        7 => a.factor::<7>(true),
-        8 => a.factor::<8>(true),
-        _ => a.factor::<1>(false),
-    }
+            1 => a.factor::<1>(true),
+            2 => a.factor::<2>(true),
+            3 => a.factor::<3>(true),
+            4 => a.factor::<4>(true),
+            5 => a.factor::<5>(true),
+            6 => a.factor::<6>(true),
+            7 => a.factor::<7>(true),
+            8 => a.factor::<8>(true),
+            _ => a.factor::<1>(false),
+        }
     }
 
     /// [`Banded::solve`] in the caller's instruction set.
@@ -350,8 +350,14 @@ pub struct SecondOrder {
 impl SecondOrder {
     /// The solver for positions `pos[a]` with velocities `vel[a]` (together
     /// all states) and Jacobians stored like `jac`. The reduced band is the
-    /// widest one the band of `jac` allows. Allocates here only.
-    pub fn new(pos: Vec<usize>, vel: Vec<usize>, jac: &Banded) -> Self {
+    /// widest one the band of `jac` allows, or `band` where narrower
+    /// ([`OdeSystem::reduced_bandwidth`]). Allocates here only.
+    pub fn new(
+        pos: Vec<usize>,
+        vel: Vec<usize>,
+        jac: &Banded,
+        band: Option<(usize, usize)>,
+    ) -> Self {
         let m = pos.len();
         assert!(vel.len() == m && 2 * m == jac.n, "every state is a position or its velocity");
         let (mut kl, mut ku) = (0, 0);
@@ -362,6 +368,9 @@ impl SecondOrder {
                     ku = ku.max(b.saturating_sub(a));
                 }
             }
+        }
+        if let Some((bl, bu)) = band {
+            (kl, ku) = (kl.min(bl), ku.min(bu));
         }
         let s = Banded::new(m, kl, ku);
         let w = kl + ku + 1;
@@ -417,7 +426,9 @@ impl SecondOrder {
                 vel.push(v);
             }
         }
-        (2 * pos.len() == n && pos.iter().all(|&p| !is_vel[p])).then(|| Self::new(pos, vel, jac))
+        let band = sys.reduced_bandwidth();
+        (2 * pos.len() == n && pos.iter().all(|&p| !is_vel[p]))
+            .then(|| Self::new(pos, vel, jac, band))
     }
 
     /// `(kl, ku)` of the reduced matrix.
@@ -646,7 +657,7 @@ mod tests {
             let jac = second_order_jacobian(&mut rng, &pairs, kl, ku);
             let n = jac.n;
             let (pos, vel) = pairs.iter().copied().unzip();
-            let mut so = SecondOrder::new(pos, vel, &jac);
+            let mut so = SecondOrder::new(pos, vel, &jac, None);
             for alpha in [1e-2, 1.0, 4e4] {
                 let mut full = Banded::new(n, kl, ku);
                 full.assign_shifted(&jac, -1.0, alpha);

@@ -58,6 +58,14 @@ pub trait OdeSystem {
         None
     }
 
+    /// For a system with [`Self::velocity_of`]: `(kl, ku)` of the
+    /// accelerations' dependence on the pairs, numbered by position index:
+    /// `∂v̇_a/∂(q_b, v_b) = 0` unless `b − ku <= a <= b + kl`. `None`: what
+    /// [`Self::bandwidth`] implies (wider).
+    fn reduced_bandwidth(&self) -> Option<(usize, usize)> {
+        None
+    }
+
     /// Number of switching functions `g_i(t, y)`. A non-smooth system keeps
     /// the branch of its right-hand side fixed while the solver steps
     /// (discontinuity locking: each `g_i` changes the branch only when it
