@@ -222,28 +222,36 @@ impl Banded {
         let a = &self.data[..];
         let b = &mut b[..n];
         // L: the interchanges and multipliers, column by column.
+        // `cur` carries the row the next column needs in a register (no
+        // interchange: the common case), off the store-and-reload chain.
         let l_columns = if kl > 0 { n - 1 } else { 0 };
+        let mut cur = b.first().copied().unwrap_or(0.0);
         for j in 0..l_columns {
             let km = kl.min(n - 1 - j);
-            b.swap(j, self.pivots[j]);
-            let (bj, rest) = b[j..].split_first_mut().unwrap();
+            if self.pivots[j] != j {
+                b.swap(j, self.pivots[j]);
+                cur = b[j];
+            }
+            let rest = &mut b[j + 1..];
             let col = j * ld + kv;
             if fixed && km == KL {
                 let x: &mut [f64; KL] = (&mut rest[..KL]).try_into().unwrap();
                 let m: &[f64; KL] = a[col + 1..col + 1 + KL].try_into().unwrap();
                 for r in 0..KL {
-                    x[r] -= m[r] * *bj;
+                    x[r] -= m[r] * cur;
                 }
             } else {
                 for (x, m) in rest[..km].iter_mut().zip(&a[col + 1..=col + km]) {
-                    *x -= m * *bj;
+                    *x -= m * cur;
                 }
             }
+            cur = rest[0];
         }
-        // U: back substitution, column-oriented.
+        // U: back substitution, column-oriented, `cur` as above.
+        let mut cur = b.last().copied().unwrap_or(0.0);
         for j in (0..n).rev() {
             let col = j * ld + kv;
-            let bj = b[j];
+            let bj = cur;
             b[j] = bj * self.inv_diag[j];
             if fixed && j >= KV {
                 let x: &mut [f64; KV] = (&mut b[j - KV..j]).try_into().unwrap();
@@ -251,11 +259,13 @@ impl Banded {
                 for r in 0..KV {
                     x[r] -= u[r] * bj;
                 }
+                cur = x[KV - 1];
             } else {
                 let lo = j.saturating_sub(kv);
                 for (x, u) in b[lo..j].iter_mut().zip(&a[col - (j - lo)..col]) {
                     *x -= u * bj;
                 }
+                cur = if j > 0 { b[j - 1] } else { 0.0 };
             }
         }
     }
