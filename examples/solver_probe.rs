@@ -6,6 +6,7 @@
 //! cargo run --release --example solver_probe -- steps N_MASSES T_END SOLVERS TOLS
 //! cargo run --release --example solver_probe -- one N_MASSES T_END SOLVER TOL   # for callgrind
 //! cargo run --release --example solver_probe -- switches N_MASSES T_END
+//! cargo run --release --example solver_probe -- compare N_MASSES T_END SOLVERS TOLS
 //! ```
 //!
 //! `steps`: for each solver (the `solver` parameter: 1 DOPRI5, 2 Rodas4)
@@ -13,7 +14,8 @@
 //! `max |φ − φ_ref|` on the 1 ms samples against DOPRI5 at 1e-11 (whose
 //! agreement with Rodas4 at 1e-10 is printed first). `switches`: sign
 //! changes of the segment elongations sampled every 2 µs of a DOPRI5 run at
-//! 1e-7.
+//! 1e-7. `compare`: the runs of the solvers and tolerances taken pairwise,
+//! each against the first pair's (the reference), as `steps` does.
 
 use fibre_pendulum::physics::excitation::Excitation;
 use fibre_pendulum::physics::model::Model;
@@ -67,7 +69,7 @@ fn switches(n: usize, t_end: f64) {
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let usage = "usage: solver_probe steps|one|switches N_MASSES T_END [SOLVERS TOLS]";
+    let usage = "usage: solver_probe steps|one|switches|compare N_MASSES T_END [SOLVERS TOLS]";
     let arg = |i: usize| args.get(i).unwrap_or_else(|| panic!("{usage}"));
     let n: usize = arg(2).parse().expect("N_MASSES");
     let t_end: f64 = arg(3).parse().expect("T_END");
@@ -83,6 +85,17 @@ fn main() {
                 "solver {solver} tol {tol:e}: {wall:.3} s, {work}, phi(t_end) {:.6}",
                 phi[phi.len() - 1]
             );
+        }
+        "compare" => {
+            let runs: Vec<_> = list(4).into_iter().zip(list(5)).collect();
+            let (s0, t0) = runs[0];
+            let (reference, wall, work) = run(s0 as i64, t0, n, t_end, 1e-3);
+            println!("reference solver {s0} tol {t0:e}: {wall:.3} s, {work}");
+            for &(solver, tol) in &runs[1..] {
+                let (phi, wall, work) = run(solver as i64, tol, n, t_end, 1e-3);
+                let err = max_difference(&reference, &phi);
+                println!("solver {solver} tol {tol:e}: {wall:.3} s, max |dphi| {err:.2e}, {work}");
+            }
         }
         "steps" => {
             let (reference, _, _) = run(1, 1e-11, n, t_end, 1e-3);
