@@ -40,9 +40,12 @@ impl Method {
     /// axial mode of the segments (damping `b_s = (n+1) b_v`, masses
     /// `m_p = m_v/n`), or `2 sqrt(k_s/m_p)` for an undamped one. Rodas4's
     /// step follows the tolerance. The threshold, 2.5e5 s⁻¹ at tol 1e-4 and
-    /// growing like `tol^−0.45`, takes Rodas4 for steel fibres from n = 16 at
-    /// tol 1e-4, 28 at 1e-5 and 46 at 1e-6; the cost of both methods against n
-    /// is measured in docs/work_precision.md.
+    /// growing like `tol^−0.39`, takes Rodas4 for steel fibres from n = 16 at
+    /// tol 1e-4, 26 at 1e-5 and 40 at 1e-6, where the two methods' CPU times
+    /// cross (first second, `solver_probe one N 1 1|2 TOL`: DOPRI5 faster at
+    /// n = 34 and 1e-6, Rodas4 from about 40, 13 % at 44; equal within 10 %
+    /// at 12-14 and 1e-4 and at 24 and 1e-5); the cost of both methods
+    /// against n is measured in docs/work_precision.md.
     pub fn resolve(self, p: &Parameters, tolerance: f64) -> Method {
         if self != Method::Automatic {
             return self;
@@ -53,7 +56,7 @@ impl Method {
         let segments = p.segments() as f64;
         let m_p = p.m_v / p.n_masses as f64;
         let lambda = (4.0 * segments * p.b_v / m_p).max(2.0 * (segments * p.k_v / m_p).sqrt());
-        let threshold = 2.5e5 * (1e-4 / tolerance).powf(0.45);
+        let threshold = 2.5e5 * (1e-4 / tolerance).powf(0.39);
         if lambda > threshold {
             Method::Stiff
         } else {
@@ -84,7 +87,15 @@ mod tests {
         assert_eq!(auto(10, 0.017783, 1e-4), Method::Explicit, "the default case");
         assert_eq!(auto(40, 0.017783, 1e-4), Method::Stiff);
         assert_eq!(auto(10, 0.003846, 1e-4), Method::Stiff, "carbon fibres are 4.6x stiffer");
-        assert_eq!(auto(40, 0.017783, 1e-6), Method::Explicit, "Rodas4's steps grow with accuracy");
+        assert_eq!(auto(34, 0.017783, 1e-6), Method::Explicit, "Rodas4's steps grow with accuracy");
+        assert_eq!(
+            (auto(39, 0.017783, 1e-6), auto(40, 0.017783, 1e-6)),
+            (Method::Explicit, Method::Stiff)
+        );
+        assert_eq!(
+            (auto(25, 0.017783, 1e-5), auto(26, 0.017783, 1e-5)),
+            (Method::Explicit, Method::Stiff)
+        );
         assert_eq!(Method::Stiff.resolve(&Parameters::default(), 1e-4), Method::Stiff);
     }
 }
