@@ -131,8 +131,23 @@ impl Banded {
 
     /// Factorises `P A = L U` in place (LAPACK `dgbtf2`). On a zero pivot the
     /// contents are unusable and the error names the column.
+    /// Inlined, it takes the instruction set of its caller (the AVX2 version
+    /// of [`SecondOrder::factor`]).
+    #[inline(always)]
     pub fn lu_factor(&mut self) -> Result<(), Singular> {
-        lu_factor(self)
+        // Fixed-length inner loops for the common lower bandwidths let the
+        // compiler unroll and vectorise them (5x fewer instructions at kl = 7).
+        match self.kl {
+            1 => self.factor::<1>(true),
+            2 => self.factor::<2>(true),
+            3 => self.factor::<3>(true),
+            4 => self.factor::<4>(true),
+            5 => self.factor::<5>(true),
+            6 => self.factor::<6>(true),
+            7 => self.factor::<7>(true),
+            8 => self.factor::<8>(true),
+            _ => self.factor::<1>(false),
+        }
     }
 
     /// [`Self::lu_factor`] with `kl = KL` when `fixed`, any `kl` otherwise.
@@ -208,8 +223,18 @@ impl Banded {
 
     /// Solves `A x = b` in place with the factors of [`Self::lu_factor`]
     /// (LAPACK `dgbtrs`, no transpose).
+    /// Inlined like [`Self::lu_factor`].
+    #[inline(always)]
     pub fn solve(&self, b: &mut [f64]) {
-        solve(self, b)
+        match (self.kl, self.kl + self.ku) {
+            (1, 2) => self.solve_with::<1, 2>(b, true),
+            (2, 4) => self.solve_with::<2, 4>(b, true),
+            (3, 6) => self.solve_with::<3, 6>(b, true),
+            (4, 8) => self.solve_with::<4, 8>(b, true),
+            (5, 9) => self.solve_with::<5, 9>(b, true),
+            (7, 12) => self.solve_with::<7, 12>(b, true),
+            _ => self.solve_with::<1, 1>(b, false),
+        }
     }
 
     /// [`Self::solve`] with `kl = KL`, `kl + ku = KV` when `fixed`. U's
@@ -269,56 +294,6 @@ impl Banded {
             }
         }
     }
-}
-
-crate::simd::multiversion! {
-/// [`Banded::lu_factor`] in the versions of [`crate::simd`].
-fn lu_factor(a: &mut Banded) -> Result<(), Singular> {
-    a.factor_any()
-}
-}
-
-impl Banded {
-    /// [`Banded::lu_factor`] in the caller's instruction set: fixed-length
-    /// inner loops for the common lower bandwidths let the compiler unroll and
-    /// vectorise them (5x fewer instructions at kl = 7).
-    #[inline(always)]
-    fn factor_any(&mut self) -> Result<(), Singular> {
-        let a = self;
-        match a.kl {
-            1 => a.factor::<1>(true),
-            2 => a.factor::<2>(true),
-            3 => a.factor::<3>(true),
-            4 => a.factor::<4>(true),
-            5 => a.factor::<5>(true),
-            6 => a.factor::<6>(true),
-            7 => a.factor::<7>(true),
-            8 => a.factor::<8>(true),
-            _ => a.factor::<1>(false),
-        }
-    }
-
-    /// [`Banded::solve`] in the caller's instruction set.
-    #[inline(always)]
-    fn solve_any(&self, b: &mut [f64]) {
-        let a = self;
-        match (a.kl, a.kl + a.ku) {
-            (1, 2) => a.solve_with::<1, 2>(b, true),
-            (2, 4) => a.solve_with::<2, 4>(b, true),
-            (3, 6) => a.solve_with::<3, 6>(b, true),
-            (4, 8) => a.solve_with::<4, 8>(b, true),
-            (5, 9) => a.solve_with::<5, 9>(b, true),
-            (7, 12) => a.solve_with::<7, 12>(b, true),
-            _ => a.solve_with::<1, 1>(b, false),
-        }
-    }
-}
-
-crate::simd::multiversion! {
-/// [`Banded::solve`] in the versions of [`crate::simd`].
-fn solve(a: &Banded, b: &mut [f64]) {
-    a.solve_any(b)
-}
 }
 
 /// Solves `(αI − J) x = b` when the system is a first-order form of a
@@ -475,7 +450,7 @@ fn reduced_factor(so: &mut SecondOrder, jac: &Banded, alpha: f64) -> Result<(), 
     for &si in &so.s_diag {
         s[si] += alpha * alpha;
     }
-    so.s.factor_any()
+    so.s.lu_factor()
 }
 }
 
@@ -496,7 +471,7 @@ fn reduced_solve(so: &mut SecondOrder, b: &mut [f64]) {
             *r += k * q;
         }
     }
-    so.s.solve_any(&mut so.r);
+    so.s.solve(&mut so.r);
     let inv = 1.0 / alpha;
     for ((&p, &v), &dv) in so.pos.iter().zip(&so.vel).zip(&so.r) {
         b[p] = (b[p] + dv) * inv;
