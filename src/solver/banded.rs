@@ -131,6 +131,9 @@ impl Banded {
 
     /// Factorises `P A = L U` in place (LAPACK `dgbtf2`). On a zero pivot the
     /// contents are unusable and the error names the column.
+    /// Inlined, it takes the instruction set of its caller (the AVX2 version
+    /// of [`SecondOrder::factor`]).
+    #[inline(always)]
     pub fn lu_factor(&mut self) -> Result<(), Singular> {
         // Fixed-length inner loops for the common lower bandwidths let the
         // compiler unroll and vectorise them (5x fewer instructions at kl = 7).
@@ -220,6 +223,8 @@ impl Banded {
 
     /// Solves `A x = b` in place with the factors of [`Self::lu_factor`]
     /// (LAPACK `dgbtrs`, no transpose).
+    /// Inlined like [`Self::lu_factor`].
+    #[inline(always)]
     pub fn solve(&self, b: &mut [f64]) {
         match (self.kl, self.kl + self.ku) {
             (1, 2) => self.solve_with::<1, 2>(b, true),
@@ -242,28 +247,36 @@ impl Banded {
         let a = &self.data[..];
         let b = &mut b[..n];
         // L: the interchanges and multipliers, column by column.
+        // `cur` carries the row the next column needs in a register (no
+        // interchange: the common case), off the store-and-reload chain.
         let l_columns = if kl > 0 { n - 1 } else { 0 };
+        let mut cur = b.first().copied().unwrap_or(0.0);
         for j in 0..l_columns {
             let km = kl.min(n - 1 - j);
-            b.swap(j, self.pivots[j]);
-            let (bj, rest) = b[j..].split_first_mut().unwrap();
+            if self.pivots[j] != j {
+                b.swap(j, self.pivots[j]);
+                cur = b[j];
+            }
+            let rest = &mut b[j + 1..];
             let col = j * ld + kv;
             if fixed && km == KL {
                 let x: &mut [f64; KL] = (&mut rest[..KL]).try_into().unwrap();
                 let m: &[f64; KL] = a[col + 1..col + 1 + KL].try_into().unwrap();
                 for r in 0..KL {
-                    x[r] -= m[r] * *bj;
+                    x[r] -= m[r] * cur;
                 }
             } else {
                 for (x, m) in rest[..km].iter_mut().zip(&a[col + 1..=col + km]) {
-                    *x -= m * *bj;
+                    *x -= m * cur;
                 }
             }
+            cur = rest[0];
         }
-        // U: back substitution, column-oriented.
+        // U: back substitution, column-oriented, `cur` as above.
+        let mut cur = b.last().copied().unwrap_or(0.0);
         for j in (0..n).rev() {
             let col = j * ld + kv;
-            let bj = b[j];
+            let bj = cur;
             b[j] = bj * self.inv_diag[j];
             if fixed && j >= KV {
                 let x: &mut [f64; KV] = (&mut b[j - KV..j]).try_into().unwrap();
@@ -271,11 +284,13 @@ impl Banded {
                 for r in 0..KV {
                     x[r] -= u[r] * bj;
                 }
+                cur = x[KV - 1];
             } else {
                 let lo = j.saturating_sub(kv);
                 for (x, u) in b[lo..j].iter_mut().zip(&a[col - (j - lo)..col]) {
                     *x -= u * bj;
                 }
+                cur = if j > 0 { b[j - 1] } else { 0.0 };
             }
         }
     }
@@ -320,8 +335,14 @@ pub struct SecondOrder {
 impl SecondOrder {
     /// The solver for positions `pos[a]` with velocities `vel[a]` (together
     /// all states) and Jacobians stored like `jac`. The reduced band is the
-    /// widest one the band of `jac` allows. Allocates here only.
-    pub fn new(pos: Vec<usize>, vel: Vec<usize>, jac: &Banded) -> Self {
+    /// widest one the band of `jac` allows, or `band` where narrower
+    /// ([`OdeSystem::reduced_bandwidth`]). Allocates here only.
+    pub fn new(
+        pos: Vec<usize>,
+        vel: Vec<usize>,
+        jac: &Banded,
+        band: Option<(usize, usize)>,
+    ) -> Self {
         let m = pos.len();
         assert!(vel.len() == m && 2 * m == jac.n, "every state is a position or its velocity");
         let (mut kl, mut ku) = (0, 0);
@@ -332,6 +353,9 @@ impl SecondOrder {
                     ku = ku.max(b.saturating_sub(a));
                 }
             }
+        }
+        if let Some((bl, bu)) = band {
+            (kl, ku) = (kl.min(bl), ku.min(bu));
         }
         let s = Banded::new(m, kl, ku);
         let w = kl + ku + 1;
@@ -387,7 +411,9 @@ impl SecondOrder {
                 vel.push(v);
             }
         }
-        (2 * pos.len() == n && pos.iter().all(|&p| !is_vel[p])).then(|| Self::new(pos, vel, jac))
+        let band = sys.reduced_bandwidth();
+        (2 * pos.len() == n && pos.iter().all(|&p| !is_vel[p]))
+            .then(|| Self::new(pos, vel, jac, band))
     }
 
     /// `(kl, ku)` of the reduced matrix.
@@ -397,48 +423,61 @@ impl SecondOrder {
 
     /// Forms and factorises the reduced matrix of `αI − jac` (`α > 0`).
     pub fn factor(&mut self, jac: &Banded, alpha: f64) -> Result<(), Singular> {
-        self.alpha = alpha;
-        let (s, k, j) = (&mut self.s.data, &mut self.k, &jac.data);
-        for &(at, ji) in &self.k_from_jac {
-            k[at] = j[ji];
-        }
-        s.fill(0.0);
-        for &(si, ji) in &self.s_from_jac {
-            s[si] = -alpha * j[ji];
-        }
-        for &(si, at) in &self.s_from_k {
-            s[si] -= k[at];
-        }
-        for &si in &self.s_diag {
-            s[si] += alpha * alpha;
-        }
-        self.s.lu_factor()
+        reduced_factor(self, jac, alpha)
     }
 
     /// Solves `(αI − J) x = b` in place with the factors of [`Self::factor`].
     pub fn solve(&mut self, b: &mut [f64]) {
-        let (m, w, kl, alpha) = (self.pos.len(), self.w, self.kl, self.alpha);
-        for (q, &p) in self.q[kl..kl + m].iter_mut().zip(&self.pos) {
-            *q = b[p];
-        }
-        for (r, &v) in self.r.iter_mut().zip(&self.vel) {
-            *r = alpha * b[v];
-        }
-        // K b_q diagonal by diagonal: independent rows, no long sum chains.
-        for t in 0..w {
-            let (k, q) = (&self.k[t * m..(t + 1) * m], &self.q[t..t + m]);
-            for ((r, k), q) in self.r.iter_mut().zip(k).zip(q) {
-                *r += k * q;
-            }
-        }
-        self.s.solve(&mut self.r);
-        let inv = 1.0 / alpha;
-        for a in 0..m {
-            let dv = self.r[a];
-            b[self.pos[a]] = (b[self.pos[a]] + dv) * inv;
-            b[self.vel[a]] = dv;
+        reduced_solve(self, b)
+    }
+}
+
+crate::simd::multiversion! {
+/// [`SecondOrder::factor`] in the versions of [`crate::simd`].
+fn reduced_factor(so: &mut SecondOrder, jac: &Banded, alpha: f64) -> Result<(), Singular> {
+    so.alpha = alpha;
+    let (s, k, j) = (&mut so.s.data, &mut so.k, &jac.data);
+    for &(at, ji) in &so.k_from_jac {
+        k[at] = j[ji];
+    }
+    s.fill(0.0);
+    for &(si, ji) in &so.s_from_jac {
+        s[si] = -alpha * j[ji];
+    }
+    for &(si, at) in &so.s_from_k {
+        s[si] -= k[at];
+    }
+    for &si in &so.s_diag {
+        s[si] += alpha * alpha;
+    }
+    so.s.lu_factor()
+}
+}
+
+crate::simd::multiversion! {
+/// [`SecondOrder::solve`] in the versions of [`crate::simd`].
+fn reduced_solve(so: &mut SecondOrder, b: &mut [f64]) {
+    let (m, w, kl, alpha) = (so.pos.len(), so.w, so.kl, so.alpha);
+    for (q, &p) in so.q[kl..kl + m].iter_mut().zip(&so.pos) {
+        *q = b[p];
+    }
+    for (r, &v) in so.r.iter_mut().zip(&so.vel) {
+        *r = alpha * b[v];
+    }
+    // K b_q diagonal by diagonal: independent rows, no long sum chains.
+    for t in 0..w {
+        let (k, q) = (&so.k[t * m..(t + 1) * m], &so.q[t..t + m]);
+        for ((r, k), q) in so.r.iter_mut().zip(k).zip(q) {
+            *r += k * q;
         }
     }
+    so.s.solve(&mut so.r);
+    let inv = 1.0 / alpha;
+    for ((&p, &v), &dv) in so.pos.iter().zip(&so.vel).zip(&so.r) {
+        b[p] = (b[p] + dv) * inv;
+        b[v] = dv;
+    }
+}
 }
 
 #[cfg(test)]
@@ -603,7 +642,7 @@ mod tests {
             let jac = second_order_jacobian(&mut rng, &pairs, kl, ku);
             let n = jac.n;
             let (pos, vel) = pairs.iter().copied().unzip();
-            let mut so = SecondOrder::new(pos, vel, &jac);
+            let mut so = SecondOrder::new(pos, vel, &jac, None);
             for alpha in [1e-2, 1.0, 4e4] {
                 let mut full = Banded::new(n, kl, ku);
                 full.assign_shifted(&jac, -1.0, alpha);
