@@ -15,10 +15,17 @@
 # for Windows and macOS (minutes; cargo's fingerprints still rebuild whatever changed, and this clone's own
 # crates, whose identity is their path) and the Wine prefix; a new machine builds everything.
 # Usage: tests/platforms/run.sh [PYTHON]   (default: .venv/bin/python, with fmpy, numpy, pytest)
+#        tests/platforms/run.sh --build        the toolchains and the FMUs only
+#        tests/platforms/run.sh --test [PYTHON]   the tests only, on FMUs built before
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 cd "$ROOT"
+PHASES="build test"
+case "${1:-}" in
+    --build) PHASES="build"; shift ;;
+    --test) PHASES="test"; shift ;;
+esac
 PYTHON="${1:-$ROOT/.venv/bin/python}"
 TARGET="${CARGO_TARGET_DIR:-$ROOT/target}"
 OUT="$TARGET/fmu/platforms"
@@ -33,8 +40,12 @@ for dir in cross wine-prefix; do
     fi
 done
 
-"$ROOT/.ci/cross-toolchains.sh"
-cargo run --release -p fmu-build -- --platforms all --no-run --out "$OUT/FibrePendulum.fmu"
-cargo run --release -p fmu-build -- --platforms aarch64-linux --out "$OUT/FibrePendulum_aarch64-linux.fmu"
-# -s: the tests print the measured deviations of the foreign binaries.
-"$PYTHON" -m pytest tests/platforms -q -s
+if [[ " $PHASES " == *" build "* ]]; then
+    "$ROOT/.ci/cross-toolchains.sh"
+    cargo run --release -p fmu-build -- --platforms all --no-run --out "$OUT/FibrePendulum.fmu"
+    cargo run --release -p fmu-build -- --platforms aarch64-linux --out "$OUT/FibrePendulum_aarch64-linux.fmu"
+fi
+if [[ " $PHASES " == *" test "* ]]; then
+    # -s: the tests print the measured deviations of the foreign binaries.
+    "$PYTHON" -m pytest tests/platforms -q -s
+fi
