@@ -26,9 +26,8 @@
 
 use super::excitation::Excitation;
 use super::fibre::FibreLaw;
-use super::fibre::Vec2;
 use super::model::Model;
-use super::pendulum::moment;
+use super::pendulum::{attachment_at, gravity_moment, moment};
 
 /// The chain's arrays for one set of branches, one entry a node or segment,
 /// each [`Self::len`] long (segments padded to whole 4-lane vectors): per node
@@ -142,7 +141,7 @@ fn chain_derivatives(
 
     // Nodes: the anchors and D, and the masses, read as two strided runs.
     let sin_phi = sin_cos(phi);
-    let (d, d_rate) = attachment(model.p.d, sin_phi, omega);
+    let (d, d_rate) = attachment_at(model.p.d, sin_phi, omega);
     let [(b, b_rate), (anchor_c, c_rate)] = model.anchors(exc, t);
     for (k, (p, v)) in [(0, (b, b_rate)), (n + 1, (d, d_rate)), (2 * n + 2, (anchor_c, c_rate))] {
         (c.x[k], c.y[k], c.vx[k], c.vy[k]) = (p[0], p[1], v[0], v[1]);
@@ -173,17 +172,8 @@ fn chain_derivatives(
     pendulum(model, sin_phi.0, omega, d, c, dy);
 }
 
-/// [`super::pendulum::attachment`] from `(sin φ, cos φ)`, computed once for
-/// it and the gravity moment: the same products in the same order (the bits
-/// are tested against the per-fibre walk, which takes `attachment`).
-#[inline(always)]
-pub(super) fn attachment(d: f64, (s, c): (f64, f64), omega: f64) -> (Vec2, Vec2) {
-    ([s * d, c * d], [omega * d * c, -(omega * d * s)])
-}
-
 /// `[φ̇, ω̇]` from the pulls of the two segments at D (eq. 1 with the moments
-/// of [`super::pendulum`]; the gravity moment is
-/// [`super::pendulum::gravity_moment`]'s `m g (l/2) sin φ`).
+/// of [`super::pendulum`]), with `sin φ` of the kernel's [`sin_cos`].
 #[inline(always)]
 pub(super) fn pendulum(
     model: &Model,
@@ -194,7 +184,7 @@ pub(super) fn pendulum(
     dy: &mut [f64],
 ) {
     let (n, pend) = (model.layout.n, model.layout.pendulum());
-    let mut torque = model.p.m * model.p.g * 0.5 * model.p.l * sin_phi;
+    let mut torque = gravity_moment(model.p.m, model.p.g, model.p.l, sin_phi);
     torque += moment(d, [-c.px[n], -c.py[n]]);
     torque += moment(d, [c.px[n + 1], c.py[n + 1]]);
     dy[pend] = omega;
@@ -389,7 +379,7 @@ mod tests {
         m.derivatives(&exc, 0.1, &y, &taut, &mut dy);
         let (d, anchors) = m.ends(&exc, 0.1, &y);
         let n = m.layout.n;
-        let mut torque = p.m * p.g * 0.5 * p.l * sin_cos(y[m.layout.pendulum()]).0;
+        let mut torque = gravity_moment(p.m, p.g, p.l, sin_cos(y[m.layout.pendulum()]).0);
         for (f, &anchor) in anchors.iter().enumerate() {
             let node = |j| m.node(f, j, &y, d, anchor);
             let pull = |j: usize| {

@@ -14,9 +14,10 @@
 
 use std::arch::x86_64::*;
 
-use super::chain::{attachment, pendulum, sin_cos, ChainBuffers};
+use super::chain::{pendulum, sin_cos, ChainBuffers};
 use super::excitation::Excitation;
 use super::model::Model;
+use super::pendulum::attachment_at;
 
 /// [`Model::derivatives_in`] with AVX2.
 ///
@@ -39,7 +40,7 @@ pub(super) unsafe fn derivatives(
 
     // Nodes in chain order, each [x, y, ẋ, ẏ]: B, fibre 1's masses, D, fibre 2's, C.
     let sin_phi = sin_cos(phi);
-    let (d, d_rate) = attachment(model.p.d, sin_phi, omega);
+    let (d, d_rate) = attachment_at(model.p.d, sin_phi, omega);
     let [(b, b_rate), (c, c_rate)] = model.anchors(exc, t);
     let nodes = &mut buf.nodes[..4 * len];
     nodes[..4].copy_from_slice(&[b[0], b[1], b_rate[0], b_rate[1]]);

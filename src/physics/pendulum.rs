@@ -17,7 +17,13 @@ use super::scalar::Scalar;
 /// Position and velocity of the attachment point D.
 #[inline]
 pub fn attachment<S: Scalar>(d: f64, phi: S, omega: S) -> (Vec2<S>, Vec2<S>) {
-    let (s, c) = phi.sin_cos();
+    attachment_at(d, phi.sin_cos(), omega)
+}
+
+/// [`attachment`] from `(sin φ, cos φ)`, for a caller that needs them for
+/// more than D (the chain kernel: also [`gravity_moment`]).
+#[inline(always)]
+pub fn attachment_at<S: Scalar>(d: f64, (s, c): (S, S), omega: S) -> (Vec2<S>, Vec2<S>) {
     // Products in the order `(d ω) c`, the same roundings as before generics.
     ([s * d, c * d], [omega * d * c, -(omega * d * s)])
 }
@@ -29,9 +35,9 @@ pub fn moment(at: Vec2, force: Vec2) -> f64 {
 }
 
 /// Contribution of gravity to `I_A φ̈`: `m g (l/2) sin φ` (eq. 1, centre of mass at l/2).
-#[inline]
-pub fn gravity_moment(m: f64, g: f64, l: f64, phi: f64) -> f64 {
-    m * g * 0.5 * l * phi.sin()
+#[inline(always)]
+pub fn gravity_moment(m: f64, g: f64, l: f64, sin_phi: f64) -> f64 {
+    m * g * 0.5 * l * sin_phi
 }
 
 #[cfg(test)]

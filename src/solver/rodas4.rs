@@ -177,7 +177,7 @@ impl Method for Rodas4Method {
             self.prepare(sys, t, y, st);
             self.fresh = true;
         }
-        let err = self.step(sys, t, y, h, st);
+        let err = stages(self, sys, t, y, h, st);
         if err <= 1.0 {
             sys.switches(t + h, &self.stage, g_end);
         }
@@ -298,14 +298,6 @@ impl Rodas4Method {
         }
     }
 
-    /// One step of size `h` from `(t, y)` with `f0`, `jac` and `ft` at that
-    /// point. Leaves `y_1` in `stage` and returns the scaled RMS error
-    /// estimate (not finite when `y_1` or the estimate is not, or when
-    /// `I/(hγ) − J` is singular).
-    fn step<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64], h: f64, st: &mut Stats) -> f64 {
-        stages(self, sys, t, y, h, st)
-    }
-
     /// The state at `t + θh` of the step just taken from `y` (to `y_1` in
     /// `stage`, stages in `k`), into `work` (`rodas.f`, `CONTRO`).
     fn interpolate(&mut self, y: &[f64], theta: f64) {
@@ -322,7 +314,10 @@ impl Rodas4Method {
 }
 
 crate::simd::multiversion! {
-/// [`Rodas4Method::step`] in the versions of [`crate::simd`].
+/// One step of size `h` from `(t, y)` with `f0`, `jac` and `ft` of `m` at
+/// that point, in the versions of [`crate::simd`]. Leaves `y_1` in `stage`
+/// and returns the scaled RMS error estimate (not finite when `y_1` or the
+/// estimate is not, or when `I/(hγ) − J` is singular).
 fn stages<S: OdeSystem>(
     m: &mut Rodas4Method,
     sys: &S,
@@ -503,7 +498,7 @@ mod tests {
         for _ in 0..n {
             Manufactured.rhs(t, &y, &mut s.f0);
             s.prepare(&Manufactured, t, &y, &mut stats);
-            s.step(&Manufactured, t, &y, h, &mut stats);
+            stages(&mut s, &Manufactured, t, &y, h, &mut stats);
             y.copy_from_slice(&s.stage);
             t += h;
         }
@@ -593,7 +588,7 @@ mod tests {
             let y = [0.0, 1.0];
             Manufactured.rhs(0.0, &y, &mut s.f0);
             s.prepare(&Manufactured, 0.0, &y, &mut Stats::default());
-            s.step(&Manufactured, 0.0, &y, h, &mut Stats::default());
+            stages(&mut s, &Manufactured, 0.0, &y, h, &mut Stats::default());
             s.interpolate(&y, 0.5);
             (s.work[0] - (0.5 * h).sin()).abs() + (s.work[1] - (0.5 * h).cos()).abs()
         };

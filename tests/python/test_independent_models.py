@@ -274,7 +274,7 @@ def force_per_rad(n_masses: int) -> float:
     return 4.0 * (n_masses + 1) * 8264.0 * 1.2 * 0.75 / math.hypot(1.2, 0.75)
 
 
-def bound_phi(case: Case, ref: dict, t: np.ndarray, mask: np.ndarray) -> tuple[float, float | None]:
+def bound_phi(case: Case, ref: dict, mask: np.ndarray) -> tuple[float, float | None]:
     """(bound [rad], C_case) of the case (module docstring)."""
     if case.interface == "ModelExchange":
         return ME_AMPLIFICATION * TOL_ME, None
@@ -291,7 +291,7 @@ def check(case: Case, fmu_dir, model_description, report) -> None:
     assert np.max(np.abs(t - grid(case.stop))) < 1e-9
     ref = run_reference(case)
     mask = compared(case, ref)
-    bound, c_case = bound_phi(case, ref, t, mask)
+    bound, c_case = bound_phi(case, ref, mask)
     d_phi = float(np.max(np.abs(res["phi"][mask] - ref["phi"][mask])))
     # Eq. 2 jumps by b_v dl/dt where a (first) segment turns taut, so near
     # that instant the force is decided by the switch time, not by a defect:
