@@ -158,7 +158,7 @@ impl Simulation {
     /// ([`Self::hold_branches`]) a master's root finder locates them, by the
     /// sign of the event indicators: there a segment switches where its
     /// indicator, the elongation with the switching hysteresis
-    /// ([`crate::solver::events::indicator`]), has crossed zero since its
+    /// ([`crate::physics::switching::indicator`]), has crossed zero since its
     /// branch was set ([`Model::switch_branches`]), so that no indicator
     /// starts an integration on its root.
     fn select_branches(&mut self) {

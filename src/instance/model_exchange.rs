@@ -8,7 +8,7 @@
 //!   FMI 3.0 per array).
 //! - Event indicators: the elongation `l − l0` of every fibre segment
 //!   (`2 (n_masses + 1)`) shifted by the switching hysteresis towards its branch
-//!   (`crate::solver::events::indicator`): a segment turns taut or slack where its
+//!   (`crate::physics::switching::indicator`): a segment turns taut or slack where its
 //!   indicator changes sign, and no indicator is at round-off level at the start or after
 //!   an event.
 //! - Discontinuity locking: in continuous-time mode every segment keeps the

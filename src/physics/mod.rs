@@ -12,3 +12,4 @@ pub mod model;
 pub mod parameters;
 pub mod pendulum;
 pub mod scalar;
+pub mod switching;

@@ -32,7 +32,8 @@ use super::fibre_grid;
 use super::parameters::Parameters;
 use super::pendulum::attachment;
 use super::scalar::Scalar;
-use crate::solver::events::{self, side};
+use super::switching;
+use crate::solver::events::side;
 
 /// Position and velocity of a node.
 pub type Node<S = f64> = (Vec2<S>, Vec2<S>);
@@ -278,9 +279,9 @@ impl Model {
     }
 
     /// The branches after an event at `(t, y)`, with the switching hysteresis: each segment
-    /// keeps its branch `taut[k]` unless its indicator ([`events::indicator`], the elongation
-    /// shifted by [`events::SWITCH_HYSTERESIS`] towards its branch) has crossed zero
-    /// ([`events::branch`]); `z` gets the indicators on the new branches. Model Exchange's
+    /// keeps its branch `taut[k]` unless its indicator ([`switching::indicator`], the elongation
+    /// shifted by [`switching::SWITCH_HYSTERESIS`] towards its branch) has crossed zero
+    /// ([`switching::branch`]); `z` gets the indicators on the new branches. Model Exchange's
     /// rule (Co-Simulation switches at `l = l0`, [`Self::branches`]).
     pub fn switch_branches(
         &self,
@@ -296,8 +297,8 @@ impl Model {
         for (f, &anchor) in self.anchors(exc, t).iter().enumerate() {
             self.walk(f, y, d, anchor, |j, e| {
                 let (k, elongation) = (f * segments + j, e.length - self.segment.rest);
-                taut[k] = events::branch(taut[k], elongation, e.rate);
-                z[k] = events::indicator(taut[k], elongation);
+                taut[k] = switching::branch(taut[k], elongation, e.rate);
+                z[k] = switching::indicator(taut[k], elongation);
             });
         }
     }

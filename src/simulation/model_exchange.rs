@@ -3,7 +3,7 @@
 //! segments stay locked between events ([`Simulation::hold_branches`]).
 
 use super::Simulation;
-use crate::solver::events;
+use crate::physics::switching;
 
 /// The order of the continuous states a master sees.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -90,12 +90,12 @@ impl Simulation {
     /// The event indicators, fibre 1 then fibre 2, each from D to its anchor:
     /// the elongation `l − l0` of every segment shifted by the switching
     /// hysteresis towards its locked branch (`+δ` taut, `−δ` slack,
-    /// [`events::indicator`]), so a segment switches where its indicator
+    /// [`switching::indicator`]), so a segment switches where its indicator
     /// changes sign and its indicator is at least `δ` from zero after an event.
     pub fn event_indicators(&self, g: &mut [f64]) {
         self.model.switches(&self.excitation, self.t, &self.y, g);
         for (g, &taut) in g.iter_mut().zip(&self.taut) {
-            *g = events::indicator(taut, *g);
+            *g = switching::indicator(taut, *g);
         }
     }
 

@@ -13,7 +13,7 @@ use fibre_pendulum::model_description::{
 use fibre_pendulum::physics::excitation::Excitation;
 use fibre_pendulum::physics::model::Model;
 use fibre_pendulum::physics::parameters::Parameters;
-use fibre_pendulum::solver::events::{branch, indicator, SWITCH_HYSTERESIS};
+use fibre_pendulum::physics::switching::{branch, indicator, SWITCH_HYSTERESIS};
 
 const NX: usize = 8 * N_MASSES + 2;
 

@@ -1,6 +1,6 @@
 //! No event indicator at round-off level at the start of Model Exchange: with no preload every
 //! segment starts exactly at its rest length, where its elongation is ±1e-16 m of round-off;
-//! the switching hysteresis (`solver::events::SWITCH_HYSTERESIS`) starts each segment slack
+//! the switching hysteresis (`physics::switching::SWITCH_HYSTERESIS`) starts each segment slack
 //! with its indicator at −δ, so that a master's root finder (CVODE) does not start on a root.
 //! Checked after initialization in both FMI versions (FMI 2.0: the in-process FMU's layout;
 //! FMI 3.0: n_masses 0, 2, 10 set in Configuration Mode) and, for the FMI 2.0 layouts the test
@@ -12,8 +12,8 @@ use fibre_pendulum::fmi2::exports::*;
 use fibre_pendulum::fmi2::types::*;
 use fibre_pendulum::model_description::{GUID, NUMBER_OF_EVENT_INDICATORS};
 use fibre_pendulum::physics::parameters::Parameters;
+use fibre_pendulum::physics::switching::SWITCH_HYSTERESIS;
 use fibre_pendulum::simulation::{excitation, Method, Simulation};
-use fibre_pendulum::solver::events::SWITCH_HYSTERESIS;
 
 /// The bound of the "done when".
 const FLOOR: f64 = 1e-12;
