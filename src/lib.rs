@@ -3,7 +3,8 @@
 //!
 //! - [`physics`]: the model of the paper (parameters, excitation, fibre law,
 //!   pendulum, massless-fibre equations of motion).
-//! - [`solver`]: the adaptive integrator.
+//! - [`solver`]: the adaptive integrator; [`banded`]: banded matrices and their LU (the
+//!   model's Jacobian, the solver's linear systems).
 //! - [`simulation`]: model + solver + time, independent of FMI; [`outputs`]:
 //!   the outputs as one function of time, state and inputs.
 //! - [`instance`]: the pendulum as an FMI model of any version, the implementation of the
@@ -18,6 +19,7 @@
 //! ([`fmi2`], [`fmi3`]), the one place of the crate that names an FMI version.
 #![deny(unsafe_op_in_unsafe_fn)]
 
+pub mod banded;
 pub mod instance;
 pub mod model_description;
 /// What the unknowns of `ModelStructure` depend on (`fibre-pendulum-structure`, the crate the

@@ -46,7 +46,7 @@ use super::excitation::Excitation;
 use super::fibre::{Element, FibreLaw, Vec2};
 use super::model::Model;
 use super::pendulum::{attachment, moment};
-use crate::solver::Banded;
+use crate::banded::Banded;
 
 /// A 2×2 matrix, row-major.
 type Mat2 = [[f64; 2]; 2];

@@ -3,10 +3,11 @@
 
 use std::cell::RefCell;
 
+use crate::banded::Banded;
 use crate::physics::chain::ChainBuffers;
 use crate::physics::excitation::Excitation;
 use crate::physics::model::Model;
-use crate::solver::{Banded, OdeSystem};
+use crate::solver::OdeSystem;
 
 /// The model, the excitation and the branches of eq. 2 form the ODE the
 /// solver integrates.

@@ -13,18 +13,20 @@
 //! integrates each branch as a smooth system and stops exactly where a
 //! switching function changes sign ([`events`]), located on the dense output.
 
-pub mod banded;
 pub mod dopri5;
 pub mod events;
 pub mod rodas4;
+pub mod second_order;
 pub mod stepping;
 #[cfg(test)]
 pub(crate) mod test_systems;
 
-pub use banded::{Banded, SecondOrder};
 pub use dopri5::Dopri5;
 pub use rodas4::Rodas4;
+pub use second_order::SecondOrder;
 pub use stepping::{Method, Stepper};
+
+use crate::banded::Banded;
 
 /// A first-order system `dy/dt = f(t, y)`.
 pub trait OdeSystem {

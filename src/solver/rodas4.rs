@@ -36,9 +36,10 @@
 //! velocities ([`SecondOrder`]): for the fibre chains half the dimension and
 //! a (4, 4) instead of a (7, 12) band, 3.5x cheaper LU, 1.6x cheaper solves.
 
-use super::banded::{Banded, SecondOrder};
+use super::second_order::SecondOrder;
 use super::stepping::{Method, Stepper, FAC_MIN, SAFETY};
 use super::{OdeSystem, Stats, Tolerance};
+use crate::banded::Banded;
 
 const GAMMA: f64 = 0.25;
 const C2: f64 = 0.386;

@@ -4,7 +4,8 @@
 //! (nalgebra has no banded factorisation). Random Jacobian entries of the
 //! model's sparsity (positions select their velocities), `h = 1e-4`; the
 //! median of 15 batches. Also checks that the three solutions agree.
-use fibre_pendulum::solver::{Banded, SecondOrder};
+use fibre_pendulum::banded::Banded;
+use fibre_pendulum::solver::SecondOrder;
 use nalgebra::{DMatrix, DVector};
 use std::time::Instant;
 
