@@ -4,7 +4,7 @@
 # the FMU's solver with the mass velocities' and ω's absolute tolerance times V (V = 1: the FMU
 # as it is; the description declares nominal 10 for both), other states times 1.
 # error_weights.patch is the experiment (an environment variable FP_VEL_NOMINAL = V read by
-# Simulation::new, not part of the FMU), applied to a temporary worktree of HEAD; solver_probe's
+# Simulation::new, not part of the FMU), applied to a temporary worktree of HEAD (written for tree 5ff6451); solver_probe's
 # `compare` prints accepted/rejected steps and max |φ − φ_ref| against Rodas4 at 1e-6 (wall
 # times are not comparable: the patch reads the weights under a lock in every step).
 #   docs/measurements/error_weights.sh
