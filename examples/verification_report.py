@@ -511,13 +511,19 @@ def c_amplitude_02_low(d: Data) -> Claim:
     )
 
 
+def extreme_40_verdict(pts: Sequence[pd.Point]) -> str:
+    """Claim 14's rule on a grid: yes when its largest |φ| lies within 2 Hz of 40 Hz, partly when
+    a local maximum does."""
+    near = [p for p in local_maxima(pts) if abs(p.f - 40.0) <= 2.0]
+    return YES if abs(peak(pts).f - 40.0) <= 2.0 else PARTLY if near else NO
+
+
 def c_amplitude_40(d: Data) -> Claim:
     """Criterion: the largest |φ| of 30-50 Hz (1 Hz grid) within 2 Hz of
     40 Hz (yes); a local maximum there (partly)."""
     pts = d.window("x0_02_40Hz", pc.AMPLITUDE_CASES[0])
     maxima = local_maxima(pts)
     top = peak(pts)
-    near = [p for p in maxima if abs(p.f - 40.0) <= 2.0]
     high = local_maxima(d.full(pc.AMPLITUDE_CASES[0]), 10.0)
     return Claim(
         "14",
@@ -526,17 +532,18 @@ def c_amplitude_40(d: Data) -> Claim:
         + (", ".join(f"{hz(p.f)} ({deg(p.amplitude)})" for p in maxima) or "none")
         + f"; local maxima above 10 Hz on the {grid_text(PROFILE.high)} grid: "
         + (", ".join(f"{hz(p.f)} ({deg(p.amplitude)})" for p in high) or "none"),
-        YES if abs(top.f - 40.0) <= 2.0 else PARTLY if near else NO,
+        extreme_40_verdict(pts),
         (
             (
                 "On the coarse grid there is a local maximum at 40 Hz, as in the paper; "
                 if any(p.f == 40.0 for p in high)
                 else ""
             )
-            + f"on the 1 Hz grid the largest value of 30–50 Hz is at {hz(top.f)}."
+            + f"on the 1 Hz grid the largest value of 30–50 Hz is at {hz(top.f)}. "
             if not abs(top.f - 40.0) <= 2.0
             else ""
-        ),
+        )
+        + peak_sensitivity_text(d, "x0_02_40Hz"),
         "window_x0_02_40Hz.png",
     )
 
@@ -830,6 +837,33 @@ def sensitivity_verdict(d: Data, key: str) -> str:
         which = ", ".join(f"{pf.SOLVER_NAMES[s]} {t:g}" for (s, t), fl in sets.items() if f in fl)
         parts.append(f"{hz(f)} flips only with {which}: a marginal case that the numerics decide.")
     return " ".join(parts)
+
+
+def peak_sensitivity_text(d: Data, key: str) -> str:
+    """Where each (solver, tolerance) of a window's sensitivity grid puts its largest |φ|, and
+    whether the tightest settings agree on it."""
+    w = pc.WINDOW[key]
+    spec = PROFILE.sensitivity[key]
+    runs = {st: d.points(w.cases[0].with_(solver=st[0]), spec, st[1]) for st in pc.SENSITIVITY_SETTINGS}
+    tightest = min(t for _, t in pc.SENSITIVITY_SETTINGS)
+    tight = {peak(pts).f for (_, t), pts in runs.items() if t == tightest}
+    verdicts = {extreme_40_verdict(pts) for (_, t), pts in runs.items() if t == tightest}
+    return (
+        f"On the sensitivity grid ({grid_text(spec)}) the largest |φ| is at "
+        + ", ".join(
+            f"{hz(peak(pts).f)} ({deg(peak(pts).amplitude)}, {pf.SOLVER_NAMES[s]} {t:g})" for (s, t), pts in runs.items()
+        )
+        + (
+            f": the two {tightest:g} runs agree on {hz(next(iter(tight)))}"
+            if len(tight) == 1
+            else f": the two {tightest:g} runs disagree on where the extreme lies"
+        )
+        + (
+            f"; on them this claim's criterion gives {next(iter(verdicts))}."
+            if len(verdicts) == 1
+            else f"; on them this claim's criterion gives {' and '.join(sorted(verdicts))}."
+        )
+    )
 
 
 def spread_text(d: Data, key: str) -> str:
