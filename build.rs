@@ -19,10 +19,14 @@
 //! - the Rust view of the FMI 2.0 description, by the workspace's generator (`fmi-codegen`,
 //!   which the controller FMU's build script uses as well): `$OUT_DIR/model_description.rs`
 //!   with the GUID, the log categories, one `vr::NAME` constant per variable, the variable
-//!   table and the continuous states; `$OUT_DIR/layout.rs` adds `N_MASSES`.
+//!   table and the continuous states; `$OUT_DIR/layout.rs` adds `N_MASSES`, and
+//!   `$OUT_DIR/outputs.rs` (`build/fmi2.rs`, `outputs`) what each output is, from the source's
+//!   declarations (`src/outputs.rs` evaluates them).
 //! - `build/fmi3.rs`: the FMI 3.0 description (`$OUT_DIR/fmi3/modelDescription.xml`, the same
 //!   for any `n_masses`: the arrays' dimension is the structural parameter) and its Rust view
-//!   `$OUT_DIR/fmi3_description.rs` (the arrays, the instantiation token).
+//!   `$OUT_DIR/arrays.rs`, the description with arrays beside the variable table
+//!   (`fmi_export::table::Arrays`: the arrays and the scalars it declares beyond the table's,
+//!   which of those it keeps, the state vector, the instantiation token).
 //!
 //! The library includes the views, so the binary's tables and the packaged XML come from one
 //! generation step and cannot disagree. The FMU's icon, drawn from the same description,
@@ -87,6 +91,8 @@ fn main() {
     fs::write(out_dir.join("model_description.rs"), fmi_codegen::rust_view(&desc))
         .expect("cannot write the generated model description");
     check(&desc, n);
+    fs::write(out_dir.join("outputs.rs"), fmi2::outputs(&source, &variables))
+        .expect("cannot write the outputs' table");
     // The FMI 3.0 description, any n: its structure is that of the source's own n_masses.
     let own = source.flatten(default_n);
     fmi3::write(&source, &own, &fmi2::structure(&source, default_n, &own), &out_dir);

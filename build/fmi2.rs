@@ -134,6 +134,22 @@ pub fn structure(source: &Source, n: usize, variables: &[Flat]) -> Structure {
     s
 }
 
+/// The Rust table of the outputs of the flattened `variables`: per output its slot (index
+/// into the variable table) and what it is (`fibre_pendulum_structure::Output`), from the
+/// source's declarations, never from a variable's name.
+pub fn outputs(source: &Source, variables: &[Flat]) -> String {
+    let ix = Indices { source, variables };
+    let mut r = String::from(
+        "/// Every output: its slot in `VARIABLES` and what it is, in the order of the XML.\n",
+    );
+    r.push_str("pub static OUTPUTS: &[(usize, Output)] = &[\n");
+    for (slot, v) in variables.iter().enumerate().filter(|(_, v)| v.causality == "output") {
+        writeln!(r, "    ({slot}, Output::{:?}),", ix.output(v)).unwrap();
+    }
+    r.push_str("];\n");
+    r
+}
+
 /// Replaces the value of the first attribute `key` of `text`.
 fn replace_attribute(text: &mut String, key: &str, value: &str) {
     let pattern = format!(" {key}=\"");

@@ -2,7 +2,9 @@
 //! `<Dimension>` referring to the structural parameter `n_masses` (never kept by hand).
 //!
 //! [`write`] writes `$OUT_DIR/fmi3/modelDescription.xml` and its Rust view
-//! `$OUT_DIR/fmi3_description.rs`:
+//! `$OUT_DIR/arrays.rs` (the description with arrays beside the variable table:
+//! `fmi_export::table::Arrays`, its variables beyond the table's scalars, the
+//! instantiation token):
 //!
 //! - every scalar of the source ([`crate::interface`]) keeps its name, value reference,
 //!   attributes and description (Real → Float64, Integer → Int32, Boolean → Boolean; FMI 2.0
@@ -314,62 +316,108 @@ fn describe(
     let time = source.scalars().find(|(_, s)| s.causality == "independent");
     let time_vr = time.expect("an independent variable (time)").1.vr;
     let mut r = String::new();
-    writeln!(r, "/// `instantiationToken` of the FMI 3.0 model description.").unwrap();
+    writeln!(r, "/// `instantiationToken` of the description with arrays.").unwrap();
     writeln!(r, "pub const INSTANTIATION_TOKEN: &str = {token:?};").unwrap();
     writeln!(r, "/// Value reference of the independent variable `time`.").unwrap();
     writeln!(r, "pub const TIME_VR: u32 = {time_vr};").unwrap();
-    writeln!(r, "/// The arrays sized by `n_masses`, in the order of the XML.").unwrap();
-    writeln!(r, "pub static ARRAYS: &[Array] = &[").unwrap();
+    writeln!(
+        r,
+        "/// The arrays sized by `n_masses` and the other variables only the description with"
+    )
+    .unwrap();
+    writeln!(r, "/// arrays declares, in the order of the XML.").unwrap();
+    writeln!(r, "pub static ARRAYS: &[Array<Quantity>] = &[").unwrap();
     let k_of = |q: &str| MASS_STATES.iter().position(|s| *s == q);
-    for (_, a) in source.arrays() {
-        let what = match (a.quantity.as_deref(), &a.derivative) {
-            (Some("elongation"), _) => "Quantity::Elongation".to_string(),
-            (Some(q), None) => format!("Quantity::State({})", k_of(q).expect("a mass's state")),
-            (None, Some(state)) => {
-                let q = source.array(state).1.quantity.as_deref().expect("a state's quantity");
-                format!("Quantity::Derivative({})", k_of(q).expect("a mass's state"))
+    let mut at_d = Vec::new();
+    for e in &source.entries {
+        let (name, vr, array, output, quantity) = match e {
+            Entry::Array(a) => {
+                let quantity = match (a.quantity.as_deref(), &a.derivative) {
+                    (Some("elongation"), _) => format!("Elongation({})", a.fibre - 1),
+                    (Some(q), None) => {
+                        let k = k_of(q).expect("a mass's state");
+                        format!("State {{ fibre: {}, k: {k} }}", a.fibre - 1)
+                    }
+                    (None, Some(state)) => {
+                        let q = source.array(state).1.quantity.as_deref().expect("a quantity");
+                        let k = k_of(q).expect("a mass's state");
+                        format!("Derivative {{ fibre: {}, k: {k} }}", a.fibre - 1)
+                    }
+                    _ => panic!("{}: an array has a quantity or is a derivative", a.name),
+                };
+                (&a.name, a.vr, true, a.causality == "output", quantity)
             }
-            _ => panic!("{}: an array has a quantity or is a derivative", a.name),
+            Entry::Scalar(s) if s.fmi3_only && s.vr != time_vr => {
+                assert_eq!(s.quantity.as_deref(), Some("elongation"), "{}: its quantity", s.name);
+                let fibre = s.fibre.expect("the fibre of an elongation");
+                at_d.push(s.vr);
+                let output = s.causality == "output";
+                (&s.name, s.vr, false, output, format!("ElongationD({})", fibre - 1))
+            }
+            Entry::Scalar(_) => continue,
         };
-        let nominal = a.attributes.iter().find(|(k, _)| k == "nominal").map_or("1", |(_, n)| n);
+        let attributes = match e {
+            Entry::Array(a) => &a.attributes,
+            Entry::Scalar(s) => &s.attributes,
+        };
+        let nominal = attributes.iter().find(|(k, _)| k == "nominal").map_or("1", |(_, n)| n);
         let nominal: f64 = nominal.parse().expect("a numeric nominal");
         writeln!(
             r,
-            "    Array {{ name: {:?}, vr: {}, fibre: {}, quantity: {what}, output: {}, \
-             nominal: {nominal:?} }},",
-            a.name,
-            a.vr,
-            a.fibre - 1,
-            a.causality == "output"
+            "    Array {{ name: {name:?}, vr: {vr}, array: {array}, output: {output}, \
+             nominal: {nominal:?}, quantity: Quantity::{quantity} }},"
         )
         .unwrap();
     }
     writeln!(r, "];").unwrap();
+    writeln!(r, "/// `fibre<f>.elongation_D`: the event indicator of the segment at D.").unwrap();
+    writeln!(r, "pub const ELONGATION_D: [u32; 2] = [{}, {}];", at_d[0], at_d[1]).unwrap();
     let elements: Vec<String> = fmi2
         .iter()
         .filter(|v| !matches!(v.origin, Origin::Scalar(_)))
         .map(|v| v.vr.to_string())
         .collect();
-    writeln!(r, "/// Value references of the FMI 2.0 scalars that are array elements in FMI 3.0.")
-        .unwrap();
-    writeln!(r, "pub static FMI2_ELEMENTS: &[u32] = &[{}];", elements.join(", ")).unwrap();
-    writeln!(r, "/// `fibre<f>.elongation_D`: the event indicator of the segment at D.").unwrap();
-    let at_d = |f: usize| {
-        let elongation = |s: &&crate::interface::Scalar| {
-            s.fibre == Some(f) && s.quantity.as_deref() == Some("elongation")
-        };
-        source.scalars().map(|(_, s)| s).find(elongation).expect("elongation_D").vr
+    // The state vector: the scalar states in the order of the FMI 2.0 derivatives, then per
+    // fibre the arrays of its point masses' states.
+    let state_of = |index: usize| {
+        let derivative = fmi2[index - 1].attribute("derivative").expect("a derivative");
+        &fmi2[derivative.parse::<usize>().expect("a state's index") - 1]
     };
-    writeln!(r, "pub const ELONGATION_D: [u32; 2] = [{}, {}];", at_d(1), at_d(2)).unwrap();
+    let mut states: Vec<String> = (fmi2_structure.derivatives.iter())
+        .map(|(index, _)| state_of(*index))
+        .filter(|v| matches!(v.origin, Origin::Scalar(_)))
+        .map(|v| v.vr.to_string())
+        .collect();
+    for fibre in 1..=2 {
+        for k in 0..MASS_STATES.len() {
+            match &source.entries[source.state_array(fibre, k)] {
+                Entry::Array(a) => states.push(a.vr.to_string()),
+                Entry::Scalar(_) => unreachable!("state_array finds arrays"),
+            }
+        }
+    }
+    writeln!(
+        r,
+        "/// The description with arrays beside the table of the description with scalars."
+    )
+    .unwrap();
+    writeln!(r, "pub static DESCRIPTION: Arrays<Quantity> = Arrays {{").unwrap();
+    writeln!(r, "    scalars: VARIABLES,").unwrap();
+    writeln!(r, "    time: TIME_VR,").unwrap();
+    writeln!(r, "    dimension: Some({n_masses_vr}),").unwrap();
+    writeln!(r, "    variables: ARRAYS,").unwrap();
+    writeln!(r, "    elements: &[{}],", elements.join(", ")).unwrap();
+    writeln!(r, "    states: &[{}],", states.join(", ")).unwrap();
+    writeln!(r, "}};").unwrap();
     (x, r)
 }
 
-/// Writes `$OUT_DIR/fmi3/modelDescription.xml` and `$OUT_DIR/fmi3_description.rs` of `source`;
+/// Writes `$OUT_DIR/fmi3/modelDescription.xml` and `$OUT_DIR/arrays.rs` of `source`;
 /// `fmi2` is its flattening for its own `n_masses`, with `structure`.
 pub fn write(source: &Source, fmi2: &[Flat], structure: &Structure, out_dir: &Path) {
     let token = crate::variant_guid(&format!("{} FMI 3.0", source.guid), 0);
     let (xml, rust) = describe(source, fmi2, structure, &token);
     fs::create_dir_all(out_dir.join("fmi3")).expect("cannot create $OUT_DIR/fmi3");
     fs::write(out_dir.join("fmi3/modelDescription.xml"), xml).expect("cannot write the FMI 3 XML");
-    fs::write(out_dir.join("fmi3_description.rs"), rust).expect("cannot write the FMI 3 view");
+    fs::write(out_dir.join("arrays.rs"), rust).expect("cannot write the view with arrays");
 }

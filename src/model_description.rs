@@ -13,6 +13,44 @@ include!(concat!(env!("OUT_DIR"), "/layout.rs"));
 /// flattens the source for [`N_MASSES`]).
 pub const XML: &str = include_str!(concat!(env!("OUT_DIR"), "/modelDescription.xml"));
 
+/// The description with arrays ([`fmi_export::model::Layout::Arrays`], the FMI 3.0 FMU's) beside
+/// the table of the description with scalars, [`VARIABLES`] ([`arrays::DESCRIPTION`]).
+///
+/// `build/fmi3.rs` generates it from the interface source: every scalar of the table keeps its
+/// value reference, except the flattened elements of the source's arrays, which are the
+/// arrays [`arrays::ARRAYS`] of size `n_masses` (the current value of the structural
+/// parameter). For `n_masses` = 0 the arrays are empty (zero-size arrays, FMI 3.0
+/// §2.4.7.7): massless fibres have no point masses, and the straight segment from D to the
+/// anchor has only `fibre<f>.elongation_D`.
+///
+/// - `fibre<f>.x`, `fibre<f>.y`: the positions of the point masses 1..n (continuous states,
+///   and outputs: the fibre's shape; with n = 10 they are the FMI 2.0 points
+///   `fibre<f>.<x|y>[1..10]`), `fibre<f>.v_x`, `fibre<f>.v_y` their velocities;
+/// - `der(...)`: their time derivatives (with the locked branches in Model Exchange);
+/// - `fibre<f>.elongation_D` and `fibre<f>.elongation`: the event indicators, the elongation
+///   `l − l0` of the segment at D and of the segments from mass j towards the anchor.
+pub mod arrays {
+    use super::VARIABLES;
+    use fmi_export::table::{Array, Arrays};
+
+    /// What a variable of the description with arrays holds, per point mass of fibre `fibre`
+    /// (0, 1); `crate::simulation::Simulation::quantity` computes it.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub enum Quantity {
+        /// State `k` of a point mass: 0 x, 1 y, 2 ẋ, 3 ẏ.
+        State { fibre: usize, k: usize },
+        /// The time derivative of state `k`.
+        Derivative { fibre: usize, k: usize },
+        /// The elongation of the segment from the mass towards the anchor (an event
+        /// indicator).
+        Elongation(usize),
+        /// The elongation of the segment at D (a scalar event indicator).
+        ElongationD(usize),
+    }
+
+    include!(concat!(env!("OUT_DIR"), "/arrays.rs"));
+}
+
 /// Index into [`VARIABLES`] of the variable with this type and value reference.
 pub fn index_of(kind: Kind, vr: u32) -> Option<usize> {
     fmi_export::model_description::index_in(VARIABLES, kind, vr)

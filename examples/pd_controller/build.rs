@@ -1,7 +1,8 @@
 //! The controller's Rust view of `modelDescription.xml` (GUID, log categories, value
 //! references, variable table), written to `$OUT_DIR/model_description.rs` by the
 //! workspace's generator, the same as the pendulum's, and the FMI 3.0 description generated
-//! from the same file (`$OUT_DIR/fmi3/modelDescription.xml`, its view `fmi3_description.rs`).
+//! from the same file (`$OUT_DIR/fmi3/modelDescription.xml`, its view `arrays.rs`, the
+//! description with arrays beside the table).
 
 fn main() {
     const XML: &str = "modelDescription.xml";

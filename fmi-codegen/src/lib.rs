@@ -248,7 +248,9 @@ pub fn derived_guid(key: &str) -> String {
 
 /// Writes the FMI 3.0 description of the scalar description `text` ([`fmi3::from_scalars`])
 /// to `$OUT_DIR/fmi3/modelDescription.xml`, with an instantiation token derived from its GUID,
-/// and its Rust view to `$OUT_DIR/fmi3_description.rs`: `INSTANTIATION_TOKEN`, `TIME_VR`.
+/// and its Rust view to `$OUT_DIR/arrays.rs`: `INSTANTIATION_TOKEN`, `TIME_VR` and
+/// `DESCRIPTION`, the description with arrays beside the table (`fmi_export::table::Arrays`:
+/// the table's scalars and `time`, no arrays; the includer provides `VARIABLES` and `Arrays`).
 pub fn generate_fmi3(text: &str, out_dir: &Path) {
     let token = derived_guid(&format!("{} FMI 3.0", parse(text).guid));
     let dir = out_dir.join("fmi3");
@@ -259,11 +261,14 @@ pub fn generate_fmi3(text: &str, out_dir: &Path) {
         "/// `instantiationToken` of the FMI 3.0 model description.\n\
          pub const INSTANTIATION_TOKEN: &str = {token:?};\n\
          /// Value reference of the independent variable `time` (FMI 3.0).\n\
-         pub const TIME_VR: u32 = {};\n",
+         pub const TIME_VR: u32 = {};\n\
+         /// The description with arrays beside the table: its scalars and `time`.\n\
+         pub static DESCRIPTION: Arrays<()> = Arrays {{\n    \
+         scalars: VARIABLES,\n    time: TIME_VR,\n    dimension: None,\n    variables: &[],\n    \
+         elements: &[],\n    states: &[],\n}};\n",
         fmi3::time_vr(text)
     );
-    std::fs::write(out_dir.join("fmi3_description.rs"), view)
-        .expect("cannot write the FMI 3.0 view");
+    std::fs::write(out_dir.join("arrays.rs"), view).expect("cannot write the view with arrays");
 }
 
 pub fn generate(text: &str, out_dir: &Path) -> Description {

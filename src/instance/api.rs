@@ -4,35 +4,20 @@
 //! only (the FMI 2.0 FMU) every point mass has variables of its own and a Model Exchange
 //! instance keeps the described `n_masses`; with arrays (the FMI 3.0 FMU) `n_masses` is a
 //! structural parameter (Configuration Mode) and sizes the per-mass arrays
-//! ([`super::variables`]), in both interfaces.
+//! ([`crate::model_description::arrays`]), in both interfaces.
 
-use super::variables::{array_values, float64, state_nominals, state_order, undeclared};
-use super::variables::{Array, Float64, Quantity, INSTANTIATION_TOKEN};
 use super::{fmu_state, FmiError, FmiResult, Interface, Num, Pendulum, Status, INPUTS};
-use crate::model_description::{vr, Kind, DEFAULT_TOLERANCE, GUID, LOG_CATEGORIES};
+use crate::model_description::arrays::{DESCRIPTION, INSTANTIATION_TOKEN};
+use crate::model_description::{vr, Causality, CONTINUOUS_STATES, DEFAULT_TOLERANCE};
+use crate::model_description::{GUID, LOG_CATEGORIES, VARIABLES};
 use crate::physics::excitation::LinearInput;
 use crate::physics::parameters::Parameters;
+use crate::simulation::StateOrder;
 use fmi_export::experiment::{check_step, Experiment};
 use fmi_export::model::{Capabilities, Context, Description, DiscreteStates, Layout, Model};
 use fmi_export::model::{Phase, StepOutcome, VarType, VariableInfo};
-use fmi_export::model_description::Variability;
 use fmi_export::state_codec::{Reader, Writer};
-use fmi_export::table::{first_derivatives, not_a, F64Scalars, Split};
-
-/// `Ok(Some(array))` for an array, `Ok(None)` for a scalar `Float64` output candidate (an
-/// error for `time`, the elongation at D and unknown references).
-fn output_array(ctx: &Context, r: u32) -> FmiResult<Option<&'static Array>> {
-    match float64(ctx.layout, r) {
-        Some(Float64::Array(a)) => Ok(Some(a)),
-        Some(Float64::Scalar) => Ok(None),
-        Some(Float64::Time | Float64::ElongationD(_)) => Err(FmiError::error(format!(
-            "value reference {r} is not an output of this FMU (see ModelStructure in the {} \
-             modelDescription.xml)",
-            ctx.standard()
-        ))),
-        None => Err(not_a(ctx, VarType::Float64, r)),
-    }
-}
+use fmi_export::table::{directional_derivative, first_derivatives, output_derivatives, Float64};
 
 impl Model for Pendulum {
     const LOG_CATEGORIES: &'static [&'static str] = LOG_CATEGORIES;
@@ -61,20 +46,7 @@ impl Model for Pendulum {
     }
 
     fn variable_info(&self, ty: VarType, r: u32) -> Option<VariableInfo> {
-        let declared = |kind| undeclared(self.layout, ty, kind, &[r]).is_none();
-        match ty {
-            VarType::Float64 => match float64(self.layout, r)? {
-                Float64::Array(_) => Some(VariableInfo::array(self.n_masses())),
-                _ => Some(VariableInfo::SCALAR),
-            },
-            VarType::UInt64 => (r == vr::N_MASSES).then_some(VariableInfo {
-                count: 1,
-                structural_parameter: Some(Variability::Fixed),
-            }),
-            VarType::Int32 => declared(Kind::Integer).then_some(VariableInfo::SCALAR),
-            VarType::Boolean => declared(Kind::Boolean).then_some(VariableInfo::SCALAR),
-            _ => None,
-        }
+        DESCRIPTION.variable_info(self.layout, ty, r, self.n_masses())
     }
 
     fn setup_experiment(
@@ -140,58 +112,21 @@ impl Model for Pendulum {
         Ok(())
     }
 
-    /// Scalars through [`F64Scalars::get_f64`] (one call), then the arrays, `time` and the
+    /// Scalars through `F64Scalars::get_f64` (one call), then the arrays, `time` and the
     /// elongations at D from the simulation.
     fn get_float64(&mut self, ctx: &Context, vrs: &[u32], out: &mut [f64]) -> FmiResult {
-        let split = Split::new(vrs, |r| match float64(ctx.layout, r) {
-            None => Err(not_a(ctx, VarType::Float64, r)),
-            Some(Float64::Scalar) => Ok(None),
-            Some(v) => Ok(Some(v)),
-        })?;
-        if split.scalars_only() {
-            return self.get_f64(ctx, Kind::Real, vrs, out);
-        }
-        let scalars = split.scalars();
-        let mut values = vec![0.0; scalars.len()];
-        self.get_f64(ctx, Kind::Real, &scalars, &mut values)?;
-        let sim = &*self.current()?;
-        // The front end checked nValues against the same sizes (variable_info).
-        split.fill(values, out, |v| match v {
-            Float64::Time => vec![sim.time()],
-            Float64::ElongationD(f) => vec![sim.segment_indicators(*f)[0]],
-            Float64::Array(a) => array_values(sim, a),
-            Float64::Scalar => unreachable!("scalars are filled from their values"),
-        });
-        Ok(())
+        DESCRIPTION.get_float64(self, ctx, vrs, out, |m, v| {
+            let sim = m.current()?;
+            Ok(match v {
+                Float64::Time => vec![sim.time()],
+                Float64::Other(a) => sim.quantity(a.quantity),
+                Float64::Scalar => unreachable!("scalars are filled from their values"),
+            })
+        })
     }
 
     fn set_float64(&mut self, ctx: &Context, vrs: &[u32], values: &[f64]) -> FmiResult {
-        for &r in vrs {
-            let why = match float64(ctx.layout, r).ok_or_else(|| not_a(ctx, VarType::Float64, r))? {
-                Float64::Scalar => continue,
-                Float64::Time => format!(
-                    "time is the independent variable: it advances through {} (Model \
-                     Exchange) or {} (Co-Simulation)",
-                    ctx.function("SetTime"),
-                    ctx.function("DoStep")
-                ),
-                Float64::ElongationD(f) => {
-                    format!("fibre{}.elongation_D is computed by the FMU and cannot be set", f + 1)
-                }
-                Float64::Array(a) => match a.quantity {
-                    Quantity::State(_) => format!(
-                        "{} is a continuous state: it cannot be set by {} (its start follows \
-                         from the parameters; in Model Exchange use {})",
-                        a.name,
-                        ctx.function("SetFloat64"),
-                        ctx.function("SetContinuousStates")
-                    ),
-                    _ => format!("{} is computed by the FMU and cannot be set", a.name),
-                },
-            };
-            return Err(FmiError::error(why));
-        }
-        self.set_f64(ctx, Kind::Real, vrs, values)
+        DESCRIPTION.set_float64(self, ctx, vrs, values)
     }
 
     // `n_masses` is the UInt64 (the FMI 3.0 front end allows it in Configuration Mode only);
@@ -225,13 +160,13 @@ impl Model for Pendulum {
         if let Some(i) = x.iter().position(|v| !v.is_finite()) {
             return Err(FmiError::error(format!("x[{i}] = {} is not finite", x[i])));
         }
-        self.current()?.set_continuous_states(state_order(ctx.layout), x);
+        self.current()?.set_continuous_states(StateOrder::of(ctx.layout), x);
         Ok(())
     }
 
     fn get_continuous_states(&mut self, ctx: &Context, x: &mut [f64]) -> FmiResult {
         self.check_state_count(x.len())?;
-        self.current()?.continuous_states(state_order(ctx.layout), x);
+        self.current()?.continuous_states(StateOrder::of(ctx.layout), x);
         Ok(())
     }
 
@@ -240,7 +175,7 @@ impl Model for Pendulum {
     fn get_continuous_state_derivatives(&mut self, ctx: &Context, dx: &mut [f64]) -> FmiResult {
         self.check_state_count(dx.len())?;
         let sim = self.current()?;
-        sim.derivatives(state_order(ctx.layout), dx);
+        sim.derivatives(StateOrder::of(ctx.layout), dx);
         if let Some(i) = dx.iter().position(|v| !v.is_finite()) {
             return Err(FmiError {
                 status: Status::Discard,
@@ -263,7 +198,8 @@ impl Model for Pendulum {
     /// The `nominal` attributes of the states (constant for a layout and `n_masses`).
     fn get_nominals_of_continuous_states(&mut self, ctx: &Context, n: &mut [f64]) -> FmiResult {
         self.check_state_count(n.len())?;
-        for (o, s) in n.iter_mut().zip(state_nominals(ctx.layout, self.n_masses())) {
+        let nominals = DESCRIPTION.state_nominals(ctx.layout, CONTINUOUS_STATES, self.n_masses());
+        for (o, s) in n.iter_mut().zip(nominals) {
             *o = s;
         }
         Ok(())
@@ -368,7 +304,9 @@ impl Model for Pendulum {
         Ok(())
     }
 
-    /// First derivatives of the scalar outputs (the arrays' are not provided).
+    /// First derivatives of the scalar outputs (the arrays' are not provided), `d(output)/dt`
+    /// for order 1, the only order (`maxOutputDerivativeOrder = 1`); they come from
+    /// `Simulation::output_time_derivatives` (`simulation/derivatives.rs`).
     fn get_output_derivatives(
         &mut self,
         ctx: &Context,
@@ -376,21 +314,21 @@ impl Model for Pendulum {
         orders: &[i32],
         out: &mut [f64],
     ) -> FmiResult {
-        for &r in vrs {
-            if let Some(a) = output_array(ctx, r)? {
-                return Err(FmiError::error(format!(
-                    "{} is an array: {} provides the derivatives of the scalar outputs (phi, \
-                     omega, F_v1, F_v2, l_v1, l_v2, x_B, x_C) only",
-                    a.name,
-                    ctx.function("GetOutputDerivatives")
-                )));
-            }
-        }
-        self.output_derivatives(vrs, orders, out)
+        let max_order = Self::CAPABILITIES.max_output_derivative_order;
+        DESCRIPTION.output_derivatives(ctx, vrs, || {
+            output_derivatives(VARIABLES, vrs, orders, out, max_order, || {
+                let sim = self.current_simulation()?;
+                let mut by_slot = vec![f64::NAN; VARIABLES.len()];
+                sim.output_time_derivatives(|slot, d| by_slot[slot] = d);
+                Ok((by_slot, sim.time()))
+            })
+        })
     }
 
-    /// The scalar outputs with respect to the inputs `x`, `ψ` (dual numbers); the output
-    /// arrays `fibre<f>.<x|y>` are continuous states, which do not depend on the inputs at an
+    /// The scalar outputs with respect to the inputs `x`, `ψ` (dual numbers,
+    /// `Simulation::output_input_derivatives`); in Initialization Mode also the calculated
+    /// parameters, InitialUnknowns that depend on parameters only: 0. The output arrays
+    /// `fibre<f>.<x|y>` are continuous states, which do not depend on the inputs at an
     /// instant: their sensitivities are 0. The description with arrays declares them for
     /// Co-Simulation only.
     fn get_directional_derivative(
@@ -407,23 +345,33 @@ impl Model for Pendulum {
                 "providesDirectionalDerivatives = false in <ModelExchange>",
             ));
         }
-        let split = Split::new(unknowns, |r| -> FmiResult<Option<&'static Array>> {
-            match output_array(ctx, r)? {
-                Some(a) if !a.output => Err(FmiError::error(format!(
-                    "unknown: {} is not an output (the unknowns are the outputs)",
-                    a.name
-                ))),
-                array => Ok(array),
-            }
-        })?;
-        if split.scalars_only() {
-            return self.directional_derivative(ctx, unknowns, knowns, seed, sensitivity);
-        }
-        let scalars = split.scalars();
-        let mut values = vec![0.0; scalars.len()];
-        self.directional_derivative(ctx, &scalars, knowns, seed, &mut values)?;
-        split.fill(values, sensitivity, |_| vec![0.0; self.n_masses()]);
-        Ok(())
+        let n = self.n_masses();
+        let scalars = |unknowns: &[u32], out: &mut [f64]| {
+            directional_derivative(
+                ctx,
+                VARIABLES,
+                &INPUTS,
+                unknowns,
+                knowns,
+                seed,
+                out,
+                |d, init| {
+                    let sim = self.current_simulation()?;
+                    let mut by_slot: Vec<f64> = (VARIABLES.iter())
+                        .map(|v| {
+                            if v.causality == Causality::CalculatedParameter {
+                                0.0
+                            } else {
+                                f64::NAN
+                            }
+                        })
+                        .collect();
+                    sim.output_input_derivatives((d[0], d[1]), init, |slot, x| by_slot[slot] = x);
+                    Ok((by_slot, sim.time()))
+                },
+            )
+        };
+        DESCRIPTION.directional_derivative(ctx, unknowns, sensitivity, scalars, |_| vec![0.0; n])
     }
 
     // ------------------------------------------------------------ FMU state

@@ -7,24 +7,22 @@
 //! state it was in): the master may correct the call and go on.
 
 mod api;
-mod derivatives;
 pub mod fmu_state;
 mod model_exchange;
-pub mod variables;
 
-use crate::model_description::N_MASSES;
+use crate::model_description::arrays::DESCRIPTION;
 use crate::model_description::{vr, ContinuousState, CONTINUOUS_STATES, DEFAULT_TOLERANCE};
-use crate::model_description::{Causality, Kind, Variable, VARIABLES};
+use crate::model_description::{Causality, Kind, Variable, N_MASSES, VARIABLES};
 use crate::physics::excitation::LinearInput;
 use crate::physics::parameters::Parameters;
 use crate::simulation::{excitation, write_calculated_parameters, Method, Simulation};
 use crate::values::Values;
 use fmi_export::experiment::Experiment;
 use fmi_export::model::{Context, Layout, Phase, VarType};
+use fmi_export::model_description::resolve;
 pub use fmi_export::model_description::Num;
-use fmi_export::model_description::{check_set, resolve};
 pub use fmi_export::status::{FmiError, FmiResult, Status};
-use fmi_export::table::F64Scalars;
+use fmi_export::table::{resolve_checked, settable, write_defined, F64Scalars};
 
 /// The interface an instance was created for (the same two in FMI 2.0 and 3.0).
 pub use fmi_export::interface::Interface;
@@ -162,16 +160,15 @@ impl Pendulum {
         self.run.simulation.as_ref().expect("simulation exists after initialization")
     }
 
-    /// Why `variable` cannot be set to `value` now, if it cannot.
+    /// Why `variable` cannot be set to `value` now, if it cannot: beyond its declaration, the
+    /// parameters' physics and the state layout an instance keeps.
     fn check_set(&self, ctx: &Context, variable: &Variable, value: f64) -> Result<(), String> {
-        let initializing =
-            matches!(ctx.phase, Phase::Instantiated | Phase::Configuration | Phase::Initialization);
-        check_set(variable, value, initializing, ctx)?;
-        let name = variable.name;
-        if variable.causality == Causality::Parameter {
-            Parameters::check_value(variable.vr, value).map_err(|e| format!("{name} {e}"))?;
-        }
-        self.check_set_model_exchange(ctx, variable, value)
+        settable(ctx, variable, value, |v, x| {
+            if v.causality == Causality::Parameter {
+                Parameters::check_value(v.vr, x).map_err(|e| format!("{} {e}", v.name))?;
+            }
+            self.check_layout(v, x)
+        })
     }
 
     /// Carries inputs and tunable parameters set between steps into the
@@ -231,26 +228,10 @@ impl F64Scalars for Pendulum {
             }
         }
         let is_absent = |i: usize| absent.is_some() && is_mass_state(&VARIABLES[i]);
-        // Values the model leaves undefined (e.g. x_B with f = 1.8e308 Hz,
-        // whose phase 2*pi*f*t overflows) are refused, naming the variable.
-        if let Some(&i) = indices.iter().find(|&&i| !is_absent(i) && self.run.values.at(i).is_nan())
-        {
-            let t = self
-                .run
-                .simulation
-                .as_ref()
-                .map_or(self.run.experiment.start_time, Simulation::time);
-            return Err(FmiError::error(format!(
-                "{} is undefined (NaN) at t = {} s for the current inputs and parameters; \
-                 change them (e.g. smaller values) or call {}",
-                VARIABLES[i].name,
-                Num(t),
-                ctx.function("Reset")
-            )));
-        }
-        for (o, &i) in out.iter_mut().zip(&indices) {
-            *o = if is_absent(i) { 0.0 } else { self.run.values.at(i) };
-        }
+        let t =
+            (self.run.simulation.as_ref()).map_or(self.run.experiment.start_time, Simulation::time);
+        let value = |i| if is_absent(i) { 0.0 } else { self.run.values.at(i) };
+        write_defined(ctx, VARIABLES, &indices, value, t, out)?;
         let Some(i) = absent else { return Ok(()) };
         let n = self.run.values.integer(vr::N_MASSES);
         Err(FmiError {
@@ -270,10 +251,8 @@ impl F64Scalars for Pendulum {
 
     /// All values are checked before any is set.
     fn set_f64(&mut self, ctx: &Context, kind: Kind, vrs: &[u32], values: &[f64]) -> FmiResult {
-        let indices = resolve(VARIABLES, kind, vrs).map_err(FmiError::error)?;
-        for (&i, &value) in indices.iter().zip(values) {
-            self.check_set(ctx, &VARIABLES[i], value).map_err(FmiError::error)?;
-        }
+        let check = |v: &Variable, x| self.check_set(ctx, v, x);
+        let indices = resolve_checked(VARIABLES, kind, vrs, values, check)?;
         for (&i, &value) in indices.iter().zip(values) {
             self.run.values.set_at(i, value);
         }
@@ -286,6 +265,6 @@ impl F64Scalars for Pendulum {
     }
 
     fn undeclared(&self, ctx: &Context, ty: VarType, kind: Kind, vrs: &[u32]) -> Option<u32> {
-        variables::undeclared(ctx.layout, ty, kind, vrs)
+        DESCRIPTION.undeclared(ctx.layout, ty, kind, vrs)
     }
 }

@@ -26,10 +26,9 @@
 //!   (`Pendulum::fixed_layout`); one with arrays (FMI 3.0) sets it in Configuration Mode, and
 //!   its counts follow.
 
-use super::{FmiError, FmiResult, Interface, Pendulum};
-use crate::model_description::{index_of, vr, Causality, Kind, Variable};
+use super::{FmiError, FmiResult, Pendulum};
+use crate::model_description::{index_of, vr, Kind, Variable};
 use crate::simulation::Simulation;
-use fmi_export::model::{Context, Phase};
 use std::sync::OnceLock;
 
 impl Pendulum {
@@ -52,36 +51,20 @@ impl Pendulum {
         2 * self.n_masses() + 2
     }
 
-    /// What `fmi2Set*` may not change in Model Exchange (beyond the checks
-    /// common to both interfaces).
-    pub(super) fn check_set_model_exchange(
-        &self,
-        ctx: &Context,
-        variable: &Variable,
-        value: f64,
-    ) -> Result<(), String> {
-        if self.interface != Interface::ModelExchange {
-            return Ok(());
-        }
+    /// `n_masses` of an instance that keeps the state layout of its description
+    /// ([`super::fixed_layout`]: Model Exchange with scalars) is that of the description.
+    pub(super) fn check_layout(&self, variable: &Variable, value: f64) -> Result<(), String> {
         let n_masses = variable.kind == Kind::Integer && variable.vr == vr::N_MASSES;
-        if let Some(n) = self.fixed_layout.filter(|&n| n_masses && value != n as f64) {
-            return Err(format!(
+        match self.fixed_layout.filter(|&n| n_masses && value != n as f64) {
+            None => Ok(()),
+            Some(n) => Err(format!(
                 "n_masses = {value}: n_masses fixes the number of continuous states (8 n_masses \
                  + 2) and event indicators (2 n_masses + 2), so a Model Exchange instance of this \
                  FMU runs n_masses = {n} only; build an FMU for {value} with \
                  `cargo run --release -p fmu-build -- --n-masses {value}`, use the FMI 3.0 FMU \
                  (any n_masses), or use Co-Simulation"
-            ));
+            )),
         }
-        if ctx.phase == Phase::ContinuousTime && variable.causality != Causality::Input {
-            return Err(format!(
-                "{} can be set in event mode only ({}): in continuous-time \
-                 mode only the continuous inputs change",
-                variable.name,
-                ctx.function("EnterEventMode")
-            ));
-        }
-        Ok(())
     }
 
     /// The simulation, rebuilt from the values if they changed
@@ -91,6 +74,17 @@ impl Pendulum {
             self.rebuild()?;
         }
         Ok(self.run.simulation.as_mut().expect("built above"))
+    }
+
+    /// The simulation the outputs and their derivatives are read from, brought up to date.
+    pub(super) fn current_simulation(&mut self) -> FmiResult<&Simulation> {
+        if self.run.stale {
+            self.rebuild()?;
+        }
+        self.run
+            .simulation
+            .as_ref()
+            .ok_or_else(|| FmiError::error("the model has not been initialized; call Reset"))
     }
 
     /// `Ok` when an array of `n` elements (`what` of a call) matches the expected count.

@@ -4,6 +4,7 @@
 
 use super::Simulation;
 use crate::solver::events;
+use fmi_export::model::Layout;
 
 /// The order of the continuous states a master sees.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -13,6 +14,17 @@ pub enum StateOrder {
     /// φ, ω, then per fibre all x, all y, all ẋ, all ẏ (the FMI 3.0 description's arrays);
     /// the discriminants index `Simulation::orders`.
     PerArray = 1,
+}
+
+impl StateOrder {
+    /// The order of the continuous states in the description of `layout`: per mass (scalars)
+    /// or per array (its `ContinuousStateDerivative` elements, arrays row-major).
+    pub fn of(layout: Layout) -> Self {
+        match layout {
+            Layout::Scalars => StateOrder::PerMass,
+            Layout::Arrays => StateOrder::PerArray,
+        }
+    }
 }
 
 impl Simulation {

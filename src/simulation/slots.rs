@@ -3,6 +3,7 @@
 //! description's variables; and the per-mass reads of the array variables.
 
 use super::Simulation;
+use crate::model_description::arrays::Quantity;
 use crate::model_description::{index_of, Causality, Kind, CONTINUOUS_STATES, N_MASSES, VARIABLES};
 use crate::physics::model::Model;
 use crate::physics::parameters::Parameters;
@@ -42,6 +43,17 @@ impl Simulation {
         self.event_indicators(&mut g);
         let per_fibre = g.len() / 2;
         g[fibre * per_fibre..(fibre + 1) * per_fibre].to_vec()
+    }
+
+    /// The values of `quantity` of the description with arrays (`n_masses` of them for an
+    /// array).
+    pub fn quantity(&self, quantity: Quantity) -> Vec<f64> {
+        match quantity {
+            Quantity::State { fibre, k } => self.mass_states(fibre, k, false),
+            Quantity::Derivative { fibre, k } => self.mass_states(fibre, k, true),
+            Quantity::Elongation(fibre) => self.segment_indicators(fibre).split_off(1),
+            Quantity::ElongationD(fibre) => vec![self.segment_indicators(fibre)[0]],
+        }
     }
 
     /// The branches of the derivatives a read of the states sees: in Model Exchange the

@@ -19,7 +19,7 @@ use fmi_export::fmi3::testkit::{
 use fmi_export::fmi3::types::{Fmi3Instance, Fmi3InstanceEnvironment, Fmi3Status};
 use fmi_export::fmi3::{Call, Interface, ModelState, VarType};
 use fmi_export::model_description::{Causality, Kind, Variability};
-use pd_controller::controller::model_description::{fmi3, vr, VARIABLES};
+use pd_controller::controller::model_description::{arrays as fmi3, vr, VARIABLES};
 use pd_controller::controller::PdController;
 use std::ffi::CString;
 use std::ptr::{null, null_mut};
