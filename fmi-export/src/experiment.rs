@@ -89,6 +89,12 @@ pub struct Experiment {
 }
 
 impl Experiment {
+    /// Before the master sets one up: `tolerance` (the default experiment's), from 0 s on,
+    /// without a stop time.
+    pub const fn default_with(tolerance: f64) -> Self {
+        Self { tolerance, start_time: 0.0, stop_time: None }
+    }
+
     /// The experiment from arguments [`check_experiment`] accepts, `default_tolerance` where the
     /// master defines none.
     pub fn new(

@@ -273,6 +273,20 @@ pub fn write_defined(
     Ok(())
 }
 
+/// `Ok` when an array of `n` elements (`what` of a call: `nx`, `ni`) has the model's current
+/// count `expected`; the message adds `counts`, what the model's counts follow from.
+pub fn check_count(
+    n: usize,
+    expected: usize,
+    what: &str,
+    counts: impl Fn() -> String,
+) -> FmiResult {
+    if n == expected {
+        return Ok(());
+    }
+    Err(FmiError::error(format!("{what} = {n}, but this instance has {expected} ({})", counts())))
+}
+
 /// Indices into `variables` of the Real variables `vrs` whose causality is one of `allowed`
 /// (the outputs of a derivative, say); the message names the first that is not one and the
 /// argument it was given in (`what`, e.g. `unknown:`).

@@ -139,12 +139,14 @@ impl Model for Pendulum {
 
     // ------------------------------------------------------------ Model Exchange
 
+    /// `8 n_masses + 2` for the layout of the values.
     fn number_of_continuous_states(&self) -> usize {
-        self.state_count()
+        8 * self.n_masses() + 2
     }
 
+    /// One per fibre segment: `2 n_masses + 2`.
     fn number_of_event_indicators(&self) -> usize {
-        self.event_indicator_count()
+        2 * self.n_masses() + 2
     }
 
     fn set_time(&mut self, _: &Context, t: f64) -> FmiResult {
@@ -190,7 +192,7 @@ impl Model for Pendulum {
     }
 
     fn get_event_indicators(&mut self, _: &Context, z: &mut [f64]) -> FmiResult {
-        self.check_count(z.len(), self.event_indicator_count(), "ni")?;
+        self.check_count(z.len(), self.number_of_event_indicators(), "ni")?;
         self.current()?.event_indicators(z);
         Ok(())
     }

@@ -13,7 +13,7 @@
 //! one is refused with a message.
 
 use super::{fixed_layout, InputRates, Interface, Pendulum, Run};
-use crate::model_description::VARIABLES;
+use crate::model_description::{vr, VARIABLES};
 use crate::physics::parameters::Parameters;
 use crate::simulation::Simulation;
 use crate::values::Values;
@@ -67,9 +67,7 @@ pub fn decode(r: &mut Reader, interface: Interface, layout: Layout) -> Result<Pe
             Some(Simulation::decode(r, &params, experiment.tolerance)?)
         }
     };
-    if let Some(n) =
-        fixed_layout.filter(|&n| values.integer(crate::model_description::vr::N_MASSES) != n as i64)
-    {
+    if let Some(n) = fixed_layout.filter(|&n| values.integer(vr::N_MASSES) != n as i64) {
         return Err(format!("n_masses of the state is not this instance's {n}"));
     }
     Ok(Pendulum {

@@ -100,11 +100,7 @@ impl Default for Run {
     fn default() -> Self {
         Self {
             values: Values::start(),
-            experiment: Experiment {
-                tolerance: DEFAULT_TOLERANCE,
-                start_time: 0.0,
-                stop_time: None,
-            },
+            experiment: Experiment::default_with(DEFAULT_TOLERANCE),
             simulation: None,
             stale: true,
             terminated: false,

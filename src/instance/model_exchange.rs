@@ -29,6 +29,8 @@
 use super::{FmiError, FmiResult, Pendulum};
 use crate::model_description::{index_of, vr, Kind, Variable};
 use crate::simulation::Simulation;
+use fmi_export::table::check_count;
+use fmi_export::Model;
 use std::sync::OnceLock;
 
 impl Pendulum {
@@ -39,16 +41,6 @@ impl Pendulum {
         let slot = *SLOT
             .get_or_init(|| index_of(Kind::Integer, vr::N_MASSES).expect("n_masses is a variable"));
         self.run.values.slots()[slot] as usize
-    }
-
-    /// Number of continuous states of the layout of the values: `8 n_masses + 2`.
-    pub fn state_count(&self) -> usize {
-        8 * self.n_masses() + 2
-    }
-
-    /// Number of event indicators (one per fibre segment): `2 n_masses + 2`.
-    pub fn event_indicator_count(&self) -> usize {
-        2 * self.n_masses() + 2
     }
 
     /// `n_masses` of an instance that keeps the state layout of its description
@@ -89,18 +81,16 @@ impl Pendulum {
 
     /// `Ok` when an array of `n` elements (`what` of a call) matches the expected count.
     pub fn check_count(&self, n: usize, expected: usize, what: &str) -> FmiResult {
-        if n == expected {
-            return Ok(());
-        }
-        Err(FmiError::error(format!(
-            "{what} = {n}, but this instance has {expected} (n_masses = {}: 8 n_masses + 2 \
-             continuous states, 2 n_masses + 2 event indicators)",
-            self.n_masses()
-        )))
+        check_count(n, expected, what, || {
+            let n = self.n_masses();
+            format!(
+                "n_masses = {n}: 8 n_masses + 2 continuous states, 2 n_masses + 2 event indicators"
+            )
+        })
     }
 
     /// `Ok` if `n` is the number of continuous states (`nx` of a call).
     pub fn check_state_count(&self, n: usize) -> FmiResult {
-        self.check_count(n, self.state_count(), "nx")
+        self.check_count(n, self.number_of_continuous_states(), "nx")
     }
 }
