@@ -788,4 +788,46 @@ mod tests {
         split.fill(vec![1.0, 2.0], &mut short, |&n| vec![7.0; n]);
         assert_eq!(short, [1.0, 7.0]);
     }
+
+    #[test]
+    fn a_description_with_arrays_declares_its_variables_beside_the_table() {
+        const fn var(name: &'static str, vr: u32, kind: Kind, causality: Causality) -> Variable {
+            let variability = Variability::Continuous;
+            Variable { name, vr, kind, causality, variability, start: None, min: None, max: None }
+        }
+        static SCALARS: [Variable; 4] = [
+            var("u", 0, Kind::Real, Causality::Input),
+            var("n", 1, Kind::Integer, Causality::Parameter),
+            var("y[1]", 5, Kind::Real, Causality::Output),
+            var("phi", 2, Kind::Real, Causality::Output),
+        ];
+        static ARRAYS: [Array<u8>; 2] = [
+            Array { name: "y", vr: 10, array: true, output: true, nominal: 2.0, quantity: 7 },
+            Array { name: "z", vr: 11, array: false, output: false, nominal: 1.0, quantity: 8 },
+        ];
+        let arrays = Arrays {
+            scalars: &SCALARS,
+            time: 99,
+            dimension: Some(1),
+            variables: &ARRAYS,
+            elements: &[5],
+            states: &[2, 10],
+        };
+        assert_eq!(arrays.float64(Layout::Arrays, 10), Some(Float64::Other(&ARRAYS[0])));
+        assert_eq!(arrays.float64(Layout::Arrays, 99), Some(Float64::Time));
+        assert_eq!(arrays.float64(Layout::Arrays, 0), Some(Float64::Scalar));
+        assert_eq!(arrays.float64(Layout::Arrays, 5), None, "an element");
+        assert_eq!(arrays.float64(Layout::Scalars, 5), Some(Float64::Scalar));
+        assert_eq!(arrays.undeclared(Layout::Arrays, VarType::UInt64, Kind::Integer, &[1]), None);
+        assert_eq!(arrays.undeclared(Layout::Arrays, VarType::Int32, Kind::Integer, &[1]), Some(1));
+        assert_eq!(arrays.undeclared(Layout::Scalars, VarType::Int32, Kind::Integer, &[1]), None);
+        let info = |vr| arrays.variable_info(Layout::Arrays, VarType::Float64, vr, 3);
+        assert_eq!(
+            (info(10), info(11)),
+            (Some(VariableInfo::array(3)), Some(VariableInfo::SCALAR))
+        );
+        let states = [ContinuousState { vr: 2, derivative_vr: 3, nominal: 4.0 }];
+        assert_eq!(arrays.state_nominals(Layout::Arrays, &states, 2), [4.0, 2.0, 2.0]);
+        assert_eq!(arrays.state_nominals(Layout::Scalars, &states, 2), [4.0]);
+    }
 }
