@@ -9,7 +9,7 @@
 use super::{fmu_state, FmiError, FmiResult, Interface, Num, Pendulum, Status, INPUTS};
 use crate::model_description::arrays::{DESCRIPTION, INSTANTIATION_TOKEN};
 use crate::model_description::{vr, Causality, CONTINUOUS_STATES, DEFAULT_TOLERANCE};
-use crate::model_description::{GUID, LOG_CATEGORIES, VARIABLES};
+use crate::model_description::{Variable, GUID, LOG_CATEGORIES, VARIABLES};
 use crate::physics::excitation::LinearInput;
 use crate::physics::parameters::Parameters;
 use crate::simulation::StateOrder;
@@ -348,30 +348,19 @@ impl Model for Pendulum {
             ));
         }
         let n = self.n_masses();
+        // Calculated parameters depend on the parameters only: 0; an output not written: NaN.
+        let unset = |v: &Variable| match v.causality {
+            Causality::CalculatedParameter => 0.0,
+            _ => f64::NAN,
+        };
         let scalars = |unknowns: &[u32], out: &mut [f64]| {
-            directional_derivative(
-                ctx,
-                VARIABLES,
-                &INPUTS,
-                unknowns,
-                knowns,
-                seed,
-                out,
-                |d, init| {
-                    let sim = self.current_simulation()?;
-                    let mut by_slot: Vec<f64> = (VARIABLES.iter())
-                        .map(|v| {
-                            if v.causality == Causality::CalculatedParameter {
-                                0.0
-                            } else {
-                                f64::NAN
-                            }
-                        })
-                        .collect();
-                    sim.output_input_derivatives((d[0], d[1]), init, |slot, x| by_slot[slot] = x);
-                    Ok((by_slot, sim.time()))
-                },
-            )
+            let derivative = |d: &[f64], initial| {
+                let sim = self.current_simulation()?;
+                let mut by_slot: Vec<f64> = VARIABLES.iter().map(unset).collect();
+                sim.output_input_derivatives((d[0], d[1]), initial, |slot, x| by_slot[slot] = x);
+                Ok((by_slot, sim.time()))
+            };
+            directional_derivative(ctx, VARIABLES, &INPUTS, unknowns, knowns, seed, out, derivative)
         };
         DESCRIPTION.directional_derivative(ctx, unknowns, sensitivity, scalars, |_| vec![0.0; n])
     }
