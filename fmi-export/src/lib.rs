@@ -13,7 +13,8 @@
 //!   and the checks of a set value against it), [`experiment`] (the checks of an experiment
 //!   and of a step's times, the experiment and its state bytes), [`table`] (what a model
 //!   with such a table needs: typed values kept as `f64`, scalars and arrays of one call, the
-//!   ranges of stored values),
+//!   checks of set values, the derivatives of its outputs, the ranges of stored values, and
+//!   `Arrays`, the generated description with arrays beside it),
 //!   [`state_codec`] (the byte format and framing of serialized FMU states) and, behind the
 //!   `fault-injection` feature, [`fault_injection`]; [`interface`], [`handle`] (opaque
 //!   pointers for the master) and [`gateway`] (the checked run of a call) serve both versions;
