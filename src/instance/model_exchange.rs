@@ -26,10 +26,11 @@
 //!   (`Pendulum::fixed_layout`); one with arrays (FMI 3.0) sets it in Configuration Mode, and
 //!   its counts follow.
 
-use super::{FmiError, FmiResult, Interface, Pendulum};
-use crate::model_description::{index_of, vr, Causality, Kind, Variable};
+use super::{FmiError, FmiResult, Pendulum};
+use crate::model_description::{index_of, vr, Kind, Variable};
 use crate::simulation::Simulation;
-use fmi_export::model::{Context, Phase};
+use fmi_export::table::check_count;
+use fmi_export::Model;
 use std::sync::OnceLock;
 
 impl Pendulum {
@@ -42,46 +43,20 @@ impl Pendulum {
         self.run.values.slots()[slot] as usize
     }
 
-    /// Number of continuous states of the layout of the values: `8 n_masses + 2`.
-    pub fn state_count(&self) -> usize {
-        8 * self.n_masses() + 2
-    }
-
-    /// Number of event indicators (one per fibre segment): `2 n_masses + 2`.
-    pub fn event_indicator_count(&self) -> usize {
-        2 * self.n_masses() + 2
-    }
-
-    /// What `fmi2Set*` may not change in Model Exchange (beyond the checks
-    /// common to both interfaces).
-    pub(super) fn check_set_model_exchange(
-        &self,
-        ctx: &Context,
-        variable: &Variable,
-        value: f64,
-    ) -> Result<(), String> {
-        if self.interface != Interface::ModelExchange {
-            return Ok(());
-        }
+    /// `n_masses` of an instance that keeps the state layout of its description
+    /// ([`super::fixed_layout`]: Model Exchange with scalars) is that of the description.
+    pub(super) fn check_layout(&self, variable: &Variable, value: f64) -> Result<(), String> {
         let n_masses = variable.kind == Kind::Integer && variable.vr == vr::N_MASSES;
-        if let Some(n) = self.fixed_layout.filter(|&n| n_masses && value != n as f64) {
-            return Err(format!(
+        match self.fixed_layout.filter(|&n| n_masses && value != n as f64) {
+            None => Ok(()),
+            Some(n) => Err(format!(
                 "n_masses = {value}: n_masses fixes the number of continuous states (8 n_masses \
                  + 2) and event indicators (2 n_masses + 2), so a Model Exchange instance of this \
                  FMU runs n_masses = {n} only; build an FMU for {value} with \
                  `cargo run --release -p fmu-build -- --n-masses {value}`, use the FMI 3.0 FMU \
                  (any n_masses), or use Co-Simulation"
-            ));
+            )),
         }
-        if ctx.phase == Phase::ContinuousTime && variable.causality != Causality::Input {
-            return Err(format!(
-                "{} can be set in event mode only ({}): in continuous-time \
-                 mode only the continuous inputs change",
-                variable.name,
-                ctx.function("EnterEventMode")
-            ));
-        }
-        Ok(())
     }
 
     /// The simulation, rebuilt from the values if they changed
@@ -93,20 +68,29 @@ impl Pendulum {
         Ok(self.run.simulation.as_mut().expect("built above"))
     }
 
+    /// The simulation the outputs and their derivatives are read from, brought up to date.
+    pub(super) fn current_simulation(&mut self) -> FmiResult<&Simulation> {
+        if self.run.stale {
+            self.rebuild()?;
+        }
+        self.run
+            .simulation
+            .as_ref()
+            .ok_or_else(|| FmiError::error("the model has not been initialized; call Reset"))
+    }
+
     /// `Ok` when an array of `n` elements (`what` of a call) matches the expected count.
     pub fn check_count(&self, n: usize, expected: usize, what: &str) -> FmiResult {
-        if n == expected {
-            return Ok(());
-        }
-        Err(FmiError::error(format!(
-            "{what} = {n}, but this instance has {expected} (n_masses = {}: 8 n_masses + 2 \
-             continuous states, 2 n_masses + 2 event indicators)",
-            self.n_masses()
-        )))
+        check_count(n, expected, what, || {
+            let n = self.n_masses();
+            format!(
+                "n_masses = {n}: 8 n_masses + 2 continuous states, 2 n_masses + 2 event indicators"
+            )
+        })
     }
 
     /// `Ok` if `n` is the number of continuous states (`nx` of a call).
     pub fn check_state_count(&self, n: usize) -> FmiResult {
-        self.check_count(n, self.state_count(), "nx")
+        self.check_count(n, self.number_of_continuous_states(), "nx")
     }
 }
