@@ -41,19 +41,6 @@ impl Output {
         })
     }
 
-    /// The output variable `name` of the FMI 2.0 description, if it is one this module
-    /// declares: a [`Self::named`] one or a fibre point `fibre<f>.<x|y>[i]` (the library's
-    /// tables of the flattened description).
-    pub fn of(name: &str) -> Option<Self> {
-        Self::named(name).or_else(|| {
-            let (fibre, rest) = name.strip_prefix("fibre")?.split_once('.')?;
-            let (axis, index) = rest.split_once('[')?;
-            let axis = ["x", "y"].iter().position(|a| *a == axis)?;
-            let i = index.strip_suffix(']')?.parse().ok()?;
-            Some(Output::Point { fibre: fibre.parse::<usize>().ok()?.checked_sub(1)?, axis, i })
-        })
-    }
-
     /// The states and inputs the output's formula reads, with `chains`.
     pub fn reads(self, chains: Chains) -> Vec<Var> {
         match self {

@@ -86,11 +86,21 @@ impl Point {
     }
 }
 
-/// The output slots of `VARIABLES` with their declarations.
+/// The output slots of `VARIABLES` with their declarations, read from the names (not from the
+/// table `build.rs` generates): a named output, or a fibre point `fibre<f>.<x|y>[i]`.
 fn output_slots() -> Vec<(usize, Output)> {
+    let point = |name: &str| {
+        let (fibre, rest) = name.strip_prefix("fibre")?.split_once('.')?;
+        let (axis, index) = rest.split_once('[')?;
+        let axis = ["x", "y"].iter().position(|a| *a == axis)?;
+        let i = index.strip_suffix(']')?.parse().ok()?;
+        Some(Output::Point { fibre: fibre.parse::<usize>().ok()?.checked_sub(1)?, axis, i })
+    };
     (VARIABLES.iter().enumerate())
         .filter(|(_, v)| v.causality == Causality::Output)
-        .map(|(slot, v)| (slot, Output::of(v.name).expect("build.rs checks the declarations")))
+        .map(|(slot, v)| {
+            (slot, Output::named(v.name).or_else(|| point(v.name)).expect("an output"))
+        })
         .collect()
 }
 
