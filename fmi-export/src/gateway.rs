@@ -111,11 +111,77 @@ pub fn internal_error(function: &str, what: &str, recovery: &str) -> String {
 }
 
 /// Implements [`Table`] for `Call` and [`Gated`] for `Instance<M>` of the front end where it
-/// is invoked (which has `Call`, `Instance`, `Model`, `ModelState`, `Interface`, `Status`
-/// and `Category` in scope; the instance has the fields `logger`, `interface`, `state`,
-/// `fault_injected`): where a panic leaves the instance and what the master can do then.
+/// is invoked (which has `Call`, `Instance`, `Model`, `ModelState`, `Interface`, `Status`,
+/// `Category` and `Context` in scope; the instance has the fields `logger`, `interface`,
+/// `state`, `fault_injected` and a method `parts`): where a panic leaves the instance and what
+/// the master can do then. It also gives the instance its handle (the pointer the master
+/// holds, marked with `tag`, [`crate::handle`]) and emits the front end's `with_instance` and
+/// `with_model`, the gateway from that pointer to a checked call.
 macro_rules! impl_gated {
-    ($panic_state:expr, $panic_recovery:expr) => {
+    (tag: $tag:expr, $panic_state:expr, $panic_recovery:expr) => {
+        impl<M: Model> Instance<M> {
+            /// The pointer handed to the master.
+            pub fn into_raw(self) -> *mut std::ffi::c_void {
+                crate::handle::into_raw($tag, self)
+            }
+
+            /// The instance behind the master's pointer, `None` for NULL or a pointer that is
+            /// not a live instance of this FMU.
+            ///
+            /// # Safety
+            /// `c` is NULL or points to readable memory of at least an instance handle that no
+            /// one else accesses now (a pointer from the instantiation, not yet freed).
+            pub unsafe fn from_raw<'a>(c: *mut std::ffi::c_void) -> Option<&'a mut Self> {
+                // SAFETY: forwarded contract.
+                unsafe { crate::handle::get(c, $tag) }
+            }
+
+            /// Frees an instance (NULL and foreign pointers are ignored).
+            ///
+            /// # Safety
+            /// `c` is NULL or a live instance of this FMU, not used afterwards.
+            pub unsafe fn free(c: *mut std::ffi::c_void) {
+                // SAFETY: forwarded contract.
+                unsafe { crate::handle::free::<Self>(c, $tag) };
+            }
+        }
+
+        /// Runs `body` on the instance behind `c` ([`crate::gateway::run`]).
+        ///
+        /// # Safety
+        /// `c` is NULL or a pointer returned by this FMU's instantiation and not yet freed,
+        /// not used concurrently by another thread.
+        pub unsafe fn with_instance<M: Model>(
+            c: *mut std::ffi::c_void,
+            call: Call,
+            describe: impl FnOnce() -> String,
+            body: impl FnOnce(&mut Instance<M>) -> crate::status::FmiResult,
+        ) -> std::ffi::c_int {
+            // SAFETY: by the contract of this function.
+            match unsafe { Instance::<M>::from_raw(c) } {
+                Some(instance) => crate::gateway::run(instance, call, describe, body).code(),
+                None => Status::Error.code(),
+            }
+        }
+
+        /// Like [`with_instance`] for a call of the model with its context.
+        ///
+        /// # Safety
+        /// As for [`with_instance`].
+        pub unsafe fn with_model<M: Model>(
+            c: *mut std::ffi::c_void,
+            call: Call,
+            describe: impl FnOnce() -> String,
+            body: impl FnOnce(&mut M, &Context) -> crate::status::FmiResult,
+        ) -> std::ffi::c_int {
+            let run = |i: &mut Instance<M>| {
+                let (model, ctx) = i.parts();
+                body(model, &ctx)
+            };
+            // SAFETY: forwarded contract.
+            unsafe { with_instance(c, call, describe, run) }
+        }
+
         impl crate::gateway::Table for Call {
             type State = ModelState;
             fn name(self) -> &'static str {

@@ -184,7 +184,7 @@ impl Instance {
     /// The layer's state of the instance (read through the layer's own lookup).
     pub fn state(&self) -> ModelState {
         // SAFETY: a live instance of the pendulum, not used concurrently.
-        unsafe { fibre_pendulum::fmi3::instance::Instance::from_instance(self.c) }
+        unsafe { fibre_pendulum::fmi3::instance::Instance::from_raw(self.c) }
             .expect("a live instance")
             .state
     }

@@ -60,7 +60,7 @@ impl Fmu {
 /// `c` is a live instance of `M` from its `fmi2Instantiate`.
 unsafe fn state_of<M: Model>(c: Fmi2Component) -> ModelState {
     // SAFETY: by the contract of this function.
-    unsafe { Instance::<M>::from_component(c) }.expect("a live instance").state
+    unsafe { Instance::<M>::from_raw(c) }.expect("a live instance").state
 }
 
 /// The name of the live instance `c` of `M`.
@@ -69,7 +69,7 @@ unsafe fn state_of<M: Model>(c: Fmi2Component) -> ModelState {
 /// `c` is a live instance of `M` from its `fmi2Instantiate`.
 unsafe fn name_of<M: Model>(c: Fmi2Component) -> String {
     // SAFETY: by the contract of this function.
-    let instance = unsafe { Instance::<M>::from_component(c) }.expect("a live instance");
+    let instance = unsafe { Instance::<M>::from_raw(c) }.expect("a live instance");
     instance.logger.instance_name().to_string()
 }
 

@@ -39,7 +39,7 @@ fn controller() -> &'static sequence::Target {
         variables: md::VARIABLES,
         log_categories: md::LOG_CATEGORIES,
         // SAFETY: `c` is a live controller instance by the field's contract.
-        state: |c| unsafe { Instance::<PdController>::from_component(c) }.expect("live").state,
+        state: |c| unsafe { Instance::<PdController>::from_raw(c) }.expect("live").state,
         model_exchange: false,
         fmu_state: <PdController as fmi_export::Model>::CAPABILITIES.can_get_and_set_fmu_state,
     })

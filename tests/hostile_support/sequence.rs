@@ -75,7 +75,7 @@ impl Target {
             variables: md::VARIABLES,
             log_categories: md::LOG_CATEGORIES,
             // SAFETY: `c` is a live pendulum instance by the field's contract.
-            state: |c| unsafe { Instance::from_component(c) }.expect("live").state,
+            state: |c| unsafe { Instance::from_raw(c) }.expect("live").state,
             model_exchange: true,
             fmu_state: <Pendulum as fmi_export::Model>::CAPABILITIES.can_get_and_set_fmu_state,
         })

@@ -7,11 +7,9 @@
 
 use super::logger::Logger;
 use super::state_machine::{Call, Interface, ModelState};
-use super::types::{Fmi2Component, Fmi2Status};
-use crate::handle;
 use crate::log_categories::Category;
 use crate::model::{Context, Layout, Model, Phase, Spelling, VarType};
-use crate::status::{FmiResult, Status};
+use crate::status::Status;
 
 /// "FMI2INST": marks a live [`Instance`] ([`crate::handle`]).
 const INSTANCE_TAG: u64 = 0x464d_4932_494e_5354;
@@ -83,70 +81,10 @@ impl<M: Model> Instance<M> {
         };
         (&mut self.model, ctx)
     }
-
-    /// The pointer handed to the master.
-    pub fn into_raw(self) -> Fmi2Component {
-        handle::into_raw(INSTANCE_TAG, self)
-    }
-
-    /// The instance behind a component pointer, `None` for NULL or a pointer that is not a
-    /// live instance of this FMU.
-    ///
-    /// # Safety
-    /// `c` is NULL or points to readable memory of at least an instance handle that no one
-    /// else accesses now (a pointer from `fmi2Instantiate` not yet freed).
-    pub unsafe fn from_component<'a>(c: Fmi2Component) -> Option<&'a mut Self> {
-        // SAFETY: forwarded contract.
-        unsafe { handle::get(c, INSTANCE_TAG) }
-    }
-
-    /// Frees an instance from `fmi2Instantiate`.
-    ///
-    /// # Safety
-    /// `c` is NULL or a live instance of this FMU, not used afterwards.
-    pub unsafe fn free(c: Fmi2Component) {
-        // SAFETY: forwarded contract.
-        unsafe { handle::free::<Self>(c, INSTANCE_TAG) };
-    }
 }
 
 crate::gateway::impl_gated!(
+    tag: INSTANCE_TAG,
     ModelState::Error,
     "the instance is in the error state, call fmi2Reset or fmi2FreeInstance"
 );
-
-/// Runs `body` on the instance behind `c` ([`crate::gateway::run`]).
-///
-/// # Safety
-/// `c` is null or a pointer returned by `fmi2Instantiate` of this FMU and not yet freed,
-/// not used concurrently by another thread.
-pub unsafe fn with_instance<M: Model>(
-    c: Fmi2Component,
-    call: Call,
-    describe: impl FnOnce() -> String,
-    body: impl FnOnce(&mut Instance<M>) -> FmiResult,
-) -> Fmi2Status {
-    // SAFETY: by the contract of this function.
-    match unsafe { Instance::<M>::from_component(c) } {
-        Some(instance) => crate::gateway::run(instance, call, describe, body).code(),
-        None => Status::Error.code(),
-    }
-}
-
-/// Like [`with_instance`] for a call of the model with its context.
-///
-/// # Safety
-/// As for [`with_instance`].
-pub unsafe fn with_model<M: Model>(
-    c: Fmi2Component,
-    call: Call,
-    describe: impl FnOnce() -> String,
-    body: impl FnOnce(&mut M, &Context) -> FmiResult,
-) -> Fmi2Status {
-    let run = |i: &mut Instance<M>| {
-        let (model, ctx) = i.parts();
-        body(model, &ctx)
-    };
-    // SAFETY: forwarded contract.
-    unsafe { with_instance(c, call, describe, run) }
-}

@@ -6,11 +6,9 @@
 
 use super::logger::Logger;
 use super::state_machine::{Call, Interface, ModelState};
-use super::types::{Fmi3Instance, Fmi3Status};
-use crate::handle;
 use crate::log_categories::Category;
 use crate::model::{Context, Layout, Model, Phase, Spelling, VarType};
-use crate::status::{FmiResult, Status};
+use crate::status::Status;
 use std::ffi::CString;
 
 /// "FMI3INST": marks a live [`Instance`].
@@ -87,70 +85,10 @@ impl<M: Model> Instance<M> {
         };
         (&mut self.model, ctx)
     }
-
-    /// The pointer handed to the master.
-    pub fn into_raw(self) -> Fmi3Instance {
-        handle::into_raw(INSTANCE_TAG, self)
-    }
-
-    /// The instance behind an `fmi3Instance`, `None` for NULL or a pointer that is not a live
-    /// instance of this FMU.
-    ///
-    /// # Safety
-    /// `c` is NULL or points to readable memory of at least an instance handle that no one
-    /// else accesses now (a pointer from `fmi3Instantiate*` not yet freed).
-    pub unsafe fn from_instance<'a>(c: Fmi3Instance) -> Option<&'a mut Self> {
-        // SAFETY: forwarded contract.
-        unsafe { handle::get(c, INSTANCE_TAG) }
-    }
-
-    /// Frees an instance from `fmi3Instantiate*` (NULL and foreign pointers are ignored).
-    ///
-    /// # Safety
-    /// `c` is NULL or a live instance of this FMU, not used afterwards.
-    pub unsafe fn free(c: Fmi3Instance) {
-        // SAFETY: forwarded contract.
-        unsafe { handle::free::<Self>(c, INSTANCE_TAG) };
-    }
 }
 
 crate::gateway::impl_gated!(
+    tag: INSTANCE_TAG,
     ModelState::Terminated,
     "the instance is in Terminated (FMI 3.0 section 2.3.1), call fmi3Reset or fmi3FreeInstance"
 );
-
-/// Runs `body` on the instance behind `c` ([`crate::gateway::run`]).
-///
-/// # Safety
-/// `c` is NULL or a pointer returned by `fmi3Instantiate*` of this FMU and not yet freed,
-/// not used concurrently by another thread.
-pub unsafe fn with_instance<M: Model>(
-    c: Fmi3Instance,
-    call: Call,
-    describe: impl FnOnce() -> String,
-    body: impl FnOnce(&mut Instance<M>) -> FmiResult,
-) -> Fmi3Status {
-    // SAFETY: by the contract of this function.
-    match unsafe { Instance::<M>::from_instance(c) } {
-        Some(instance) => crate::gateway::run(instance, call, describe, body).code(),
-        None => Status::Error.code(),
-    }
-}
-
-/// Like [`with_instance`] for a call of the model with its context.
-///
-/// # Safety
-/// As for [`with_instance`].
-pub unsafe fn with_model<M: Model>(
-    c: Fmi3Instance,
-    call: Call,
-    describe: impl FnOnce() -> String,
-    body: impl FnOnce(&mut M, &Context) -> FmiResult,
-) -> Fmi3Status {
-    let run = |i: &mut Instance<M>| {
-        let (model, ctx) = i.parts();
-        body(model, &ctx)
-    };
-    // SAFETY: forwarded contract.
-    unsafe { with_instance(c, call, describe, run) }
-}

@@ -594,7 +594,7 @@ impl<M: crate::Model> Logged<M> {
     /// `f` of the front end's instance behind the pointer.
     pub fn with<T>(&self, f: impl FnOnce(&mut super::instance::Instance<M>) -> T) -> T {
         // SAFETY: a live instance of `M` (this struct's), not used concurrently.
-        f(unsafe { super::instance::Instance::<M>::from_instance(self.c) }.expect("live"))
+        f(unsafe { super::instance::Instance::<M>::from_raw(self.c) }.expect("live"))
     }
 
     /// Takes the messages logged so far.

@@ -436,12 +436,12 @@ impl Fmu {
     /// The layer's state of the instance (read through the gateway's own lookup).
     pub fn state(&self) -> ModelState {
         // SAFETY: a live instance of Decay, not used concurrently.
-        unsafe { Instance::<Decay>::from_instance(self.instance) }.expect("live").state
+        unsafe { Instance::<Decay>::from_raw(self.instance) }.expect("live").state
     }
 
     pub fn model(&self) -> Decay {
         // SAFETY: as above.
-        unsafe { Instance::<Decay>::from_instance(self.instance) }.expect("live").model.clone()
+        unsafe { Instance::<Decay>::from_raw(self.instance) }.expect("live").model.clone()
     }
 
     /// Takes the messages logged so far.
