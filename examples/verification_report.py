@@ -512,10 +512,12 @@ def c_amplitude_02_low(d: Data) -> Claim:
 
 
 def extreme_40_verdict(pts: Sequence[pd.Point]) -> str:
-    """Claim 14's rule on a grid: yes when its largest |φ| lies within 2 Hz of 40 Hz, partly when
-    a local maximum does."""
+    """Claim 14's rule on a grid: yes when its largest |φ| (any of them, if equal) lies within
+    2 Hz of 40 Hz, partly when a local maximum does."""
+    top = peak(pts).amplitude
+    largest = [p for p in pts if p.amplitude == top]
     near = [p for p in local_maxima(pts) if abs(p.f - 40.0) <= 2.0]
-    return YES if abs(peak(pts).f - 40.0) <= 2.0 else PARTLY if near else NO
+    return YES if any(abs(p.f - 40.0) <= 2.0 for p in largest) else PARTLY if near else NO
 
 
 def c_amplitude_40(d: Data) -> Claim:
@@ -535,15 +537,15 @@ def c_amplitude_40(d: Data) -> Claim:
         extreme_40_verdict(pts),
         (
             (
-                "On the coarse grid there is a local maximum at 40 Hz, as in the paper; "
+                "On the coarse grid there is a local maximum at 40 Hz, as in the paper; on "
                 if any(p.f == 40.0 for p in high)
-                else ""
+                else "On "
             )
-            + f"on the 1 Hz grid the largest value of 30–50 Hz is at {hz(top.f)}. "
-            if not abs(top.f - 40.0) <= 2.0
+            + f"the 1 Hz grid the largest value of 30–50 Hz is at {hz(top.f)}. "
+            if extreme_40_verdict(pts) != YES
             else ""
         )
-        + peak_sensitivity_text(d, "x0_02_40Hz"),
+        + extreme_40_sensitivity_text(d, extreme_40_verdict(pts)),
         "window_x0_02_40Hz.png",
     )
 
@@ -839,30 +841,40 @@ def sensitivity_verdict(d: Data, key: str) -> str:
     return " ".join(parts)
 
 
-def peak_sensitivity_text(d: Data, key: str) -> str:
-    """Where each (solver, tolerance) of a window's sensitivity grid puts its largest |φ|, and
-    whether the tightest settings agree on it."""
-    w = pc.WINDOW[key]
-    spec = PROFILE.sensitivity[key]
+def tolerance_text(t: float) -> str:
+    """A tolerance as the report writes it: 1e-8, not 1e-08."""
+    return f"{t:.0e}".replace("e-0", "e-")
+
+
+def extreme_40_sensitivity_text(d: Data, verdict: str) -> str:
+    """Claim 14 on its sensitivity grid (the claim's window): where each (solver, tolerance) puts
+    the largest |φ|, and the claim's criterion on the runs at the tightest tolerance, beside the
+    claim's ``verdict`` at the paper's settings."""
+    w = pc.WINDOW["x0_02_40Hz"]
+    spec = PROFILE.sensitivity["x0_02_40Hz"]
     runs = {st: d.points(w.cases[0].with_(solver=st[0]), spec, st[1]) for st in pc.SENSITIVITY_SETTINGS}
     tightest = min(t for _, t in pc.SENSITIVITY_SETTINGS)
-    tight = {peak(pts).f for (_, t), pts in runs.items() if t == tightest}
-    verdicts = {extreme_40_verdict(pts) for (_, t), pts in runs.items() if t == tightest}
+    tight = {s: pts for (s, t), pts in runs.items() if t == tightest}
+    verdicts = {s: extreme_40_verdict(pts) for s, pts in tight.items()}
+    peaks = {peak(pts).f for pts in tight.values()}
+    where = (
+        f"the {tolerance_text(tightest)} runs agree on {hz(next(iter(peaks)))}"
+        if len(peaks) == 1
+        else f"the {tolerance_text(tightest)} runs disagree on where it lies"
+    )
+    criterion = (
+        next(iter(verdicts.values()))
+        if len(set(verdicts.values())) == 1
+        else ", ".join(f"{v} ({pf.SOLVER_NAMES[s]})" for s, v in verdicts.items())
+    )
     return (
         f"On the sensitivity grid ({grid_text(spec)}) the largest |φ| is at "
         + ", ".join(
-            f"{hz(peak(pts).f)} ({deg(peak(pts).amplitude)}, {pf.SOLVER_NAMES[s]} {t:g})" for (s, t), pts in runs.items()
+            f"{hz(peak(pts).f)} ({deg(peak(pts).amplitude)}, {pf.SOLVER_NAMES[s]} {tolerance_text(t)})"
+            for (s, t), pts in runs.items()
         )
-        + (
-            f": the two {tightest:g} runs agree on {hz(next(iter(tight)))}"
-            if len(tight) == 1
-            else f": the two {tightest:g} runs disagree on where the extreme lies"
-        )
-        + (
-            f"; on them this claim's criterion gives {next(iter(verdicts))}."
-            if len(verdicts) == 1
-            else f"; on them this claim's criterion gives {' and '.join(sorted(verdicts))}."
-        )
+        + f": {where}, and on them this claim's criterion gives {criterion} (at the paper's settings: "
+        f"{verdict})."
     )
 
 

@@ -295,3 +295,20 @@ def test_every_claim_can_give_more_than_one_verdict():
     assert all(len(v) >= 2 for v in seen.values()), seen
     assert len(seen) == len(vr.CLAIMS)
     assert set().union(*seen.values()) == {YES, PARTLY, NO, NR}
+
+
+def grid(amplitudes: dict[float, float]) -> list:
+    """Sweep points of the given max |phi| [deg] by frequency, none flipped."""
+    return [pd.Point(f, -a, a, 0.0, 0.0, False, 10.0) for f, a in sorted(amplitudes.items())]
+
+
+@pytest.mark.parametrize(
+    "amplitudes, expected",
+    [
+        ({36: 1.0, 37: 2.0, 38: 1.0, 39: 2.0, 40: 1.0}, YES),  # equal largest values: one within 2 Hz
+        ({33: 3.0, 34: 1.0, 40: 2.0, 41: 1.0}, PARTLY),  # the largest far off, a local maximum at 40 Hz
+        ({33: 3.0, 34: 1.0, 40: 0.5, 41: 0.4}, NO),
+    ],
+)
+def test_claim_14_rule_on_a_grid(amplitudes, expected):
+    assert vr.extreme_40_verdict(grid(amplitudes)) == expected
