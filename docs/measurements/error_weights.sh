@@ -4,7 +4,7 @@
 # the FMU's solver with the mass velocities' and ω's absolute tolerance times V (V = 1: the FMU
 # as it is; the description declares nominal 10 for both), other states times 1.
 # error_weights.patch is the experiment (an environment variable FP_VEL_NOMINAL = V read by
-# Simulation::new, not part of the FMU), applied to a temporary worktree of HEAD (written for tree 5ff6451); solver_probe's
+# Simulation::new, not part of the FMU), applied to a temporary worktree of tree 5ff6451 (the tree it was written for); solver_probe's
 # `compare` prints accepted/rejected steps and max |φ − φ_ref| against Rodas4 at 1e-6 (wall
 # times are not comparable: the patch reads the weights under a lock in every step).
 #   docs/measurements/error_weights.sh
@@ -12,13 +12,14 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 TREE="$(mktemp -d)"
 trap 'git -C "$ROOT" worktree remove --force "$TREE"' EXIT
-git -C "$ROOT" worktree add --detach "$TREE" HEAD >/dev/null
+git -C "$ROOT" worktree add --detach "$TREE" 5ff6451 >/dev/null
 git -C "$TREE" apply "$ROOT/docs/measurements/error_weights.patch"
 CARGO_TARGET_DIR="$ROOT/target/error-weights" cargo build --release --example solver_probe \
-    --manifest-path "$TREE/Cargo.toml" 2>/dev/null
+    --manifest-path "$TREE/Cargo.toml"
 PROBE="$ROOT/target/error-weights/release/examples/solver_probe"
 for n in 10 30 50; do
     for v in 1 3 10; do
-        echo "n_masses = $n, V = $v: $(FP_VEL_NOMINAL=$v "$PROBE" compare "$n" 1 2,1,2 1e-6,1e-4,1e-4 | tail -2 | tr '\n' ';')"
+        out="$(FP_VEL_NOMINAL=$v "$PROBE" compare "$n" 1 2,1,2 1e-6,1e-4,1e-4)"
+        echo "n_masses = $n, V = $v: $(tail -2 <<<"$out" | tr '\n' ';')"
     done
 done

@@ -1,12 +1,14 @@
-//! The instance gateway both FMI versions share: from a looked-up instance to a checked call
-//! of the model.
+//! The instance gateway both FMI versions share: from the master's instance pointer to a
+//! checked call of the model.
 //!
 //! [`run`] logs the call (`logCalls`), checks it against the version's state-machine table
 //! ([`Table`]), runs the body so that no panic crosses `extern "C"` (a panic's payload is
 //! logged and the instance goes to the version's state for it, [`Gated::PANIC_STATE`]),
 //! logs a failure with the function's name and performs the table's transition. With the
-//! feature `fault-injection`, every function can be made to panic here. Each front end
-//! brings the lookup of its instance pointer, its table and its logger ([`Gated`]).
+//! feature `fault-injection`, every function can be made to panic here. Each front end brings
+//! its handle's tag, its state for a panic, its table and its logger ([`Gated`]);
+//! `impl_gated!` gives its instance the tagged handle and emits its `with_instance` and
+//! `with_model`, which look the pointer up and call [`run`].
 
 use crate::interface::Interface;
 use crate::log_categories::Category;

@@ -47,5 +47,5 @@ if [[ " $PHASES " == *" build "* ]]; then
 fi
 if [[ " $PHASES " == *" test "* ]]; then
     # -s: the tests print the measured deviations of the foreign binaries.
-    "$PYTHON" -m pytest tests/platforms -q -s
+    "$PYTHON" -m pytest tests/platforms -q -s -p no:cacheprovider
 fi
