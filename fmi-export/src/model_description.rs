@@ -101,52 +101,12 @@ pub fn resolve(variables: &[Variable], kind: Kind, vrs: &[u32]) -> Result<Vec<us
         .collect()
 }
 
-/// Whether a master may set `variable` to `value` by what the model
-/// description declares: its causality, its variability (`initializing`:
-/// before `<api>ExitInitializationMode`, where fixed parameters may change) and
-/// its range; the function names in messages are the front end's (`ctx`).
-/// Every FMU of the layer checks this first; a model adds the checks of its
-/// own physics after it.
-pub fn check_set(
-    variable: &Variable,
-    value: f64,
-    initializing: bool,
-    ctx: &crate::model::Context,
-) -> Result<(), String> {
-    let name = variable.name;
-    match variable.causality {
-        Causality::Output => return Err(format!("{name} is an output and cannot be set")),
-        Causality::CalculatedParameter | Causality::Local => {
-            return Err(format!("{name} is computed by the FMU and cannot be set"))
-        }
-        Causality::Independent => return Err(format!("{name} is the independent variable")),
-        Causality::Parameter if variable.variability == Variability::Fixed && !initializing => {
-            return Err(format!(
-                "{name} is a fixed parameter: set it before {} (or call {} first)",
-                ctx.function("ExitInitializationMode"),
-                ctx.function("Reset")
-            ));
-        }
-        _ => {}
-    }
-    let (lo, hi) =
-        (variable.min.unwrap_or(f64::NEG_INFINITY), variable.max.unwrap_or(f64::INFINITY));
-    if !value.is_finite() {
-        return Err(format!(
-            "{name} = {value} is not a finite number; allowed: finite values in [{lo}, {hi}]"
-        ));
-    }
-    if value < lo || value > hi {
-        return Err(format!("{name} = {} is outside its range [{lo}, {hi}]", Num(value)));
-    }
-    Ok(())
-}
-
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
-    const VARIABLES: [Variable; 3] = [
+    /// Variables of three kinds of declaration, for the tests of this crate.
+    pub(crate) const VARIABLES: [Variable; 3] = [
         Variable {
             name: "u",
             vr: 0,
@@ -186,43 +146,5 @@ mod tests {
         let e = resolve(&VARIABLES, Kind::Integer, &[0, 1]).unwrap_err();
         assert!(e.starts_with("value reference 1 is not an Integer variable"), "{e}");
         assert!(resolve(&VARIABLES, Kind::Boolean, &[0]).unwrap_err().contains("a Boolean"));
-    }
-
-    struct Silent;
-    impl crate::model::Events for Silent {
-        fn event(&self, _: &str) {}
-    }
-
-    #[test]
-    fn sets_follow_causality_variability_and_range() {
-        let [u, k, y] = &VARIABLES;
-        let ctx = crate::model::Context {
-            events: &Silent,
-            interface: crate::interface::Interface::CoSimulation,
-            layout: crate::model::Layout::Scalars,
-            phase: crate::model::Phase::Step,
-            early_return_allowed: false,
-            spelling: &crate::fmi2::instance::SPELLING,
-        };
-        let ctx = &ctx;
-        assert_eq!(check_set(u, -1.0, false, ctx), Ok(()));
-        assert!(check_set(u, -1.5, false, ctx)
-            .unwrap_err()
-            .contains("u = -1.5 is outside its range [-1, inf]"));
-        assert!(check_set(u, f64::NAN, true, ctx)
-            .unwrap_err()
-            .contains("u = NaN is not a finite number"));
-        assert_eq!(check_set(k, 5.0, true, ctx), Ok(()));
-        let e = check_set(k, 5.0, false, ctx).unwrap_err();
-        assert!(
-            e.contains("k is a fixed parameter: set it before fmi2ExitInitializationMode"),
-            "{e}"
-        );
-        assert!(check_set(k, 6.0, true, ctx).unwrap_err().contains("[-inf, 5]"));
-        assert!(check_set(y, 0.0, true, ctx)
-            .unwrap_err()
-            .contains("y is an output and cannot be set"));
-        assert_eq!(Num(1e300).to_string(), "1e300");
-        assert_eq!(Num(0.25).to_string(), "0.25");
     }
 }

@@ -332,7 +332,7 @@ fn range(v: &Variable) -> String {
 
 /// Values just outside and far outside the declared `min`/`max` of every
 /// input and parameter that declares one, before and in initialization
-/// mode: refused with the range (`fmi_export::model_description::check_set`).
+/// mode: refused with the range (`fmi_export::table::check_set`).
 fn values_outside_the_declared_range_are_refused_with_the_range(fmu: &'static Fmu) {
     let mut cases = 0;
     for v in settable(fmu) {
