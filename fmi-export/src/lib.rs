@@ -10,7 +10,7 @@
 //!   result of every model method), [`c_args`] (C arrays and strings as checked Rust values),
 //!   [`log_categories`] (the model's declared log categories and which are enabled),
 //!   [`model_description`] (the types of the variable table that `fmi-codegen` generates,
-//!   and the checks of a set value against it), [`experiment`] (the checks of an experiment
+//!   and the lookup of value references in it), [`experiment`] (the checks of an experiment
 //!   and of a step's times, the experiment and its state bytes), [`table`] (what a model
 //!   with such a table needs: typed values kept as `f64`, scalars and arrays of one call, the
 //!   checks of set values, the derivatives of its outputs, the ranges of stored values, and
