@@ -68,13 +68,6 @@ pub mod fmi3 {
     /// ([`crate::model_description::arrays`]).
     pub mod variables {
         pub use crate::model_description::arrays::*;
-        use crate::model_description::Kind;
-
-        /// Index into the table of the FMI 2.0 scalar of `kind` with value reference `vr` that
-        /// the FMI 3.0 description keeps (not an array element).
-        pub fn scalar(kind: Kind, vr: u32) -> Option<usize> {
-            DESCRIPTION.scalar(kind, vr)
-        }
     }
 
     /// The instance as the FMI 3.0 front end holds it.

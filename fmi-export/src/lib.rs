@@ -1,10 +1,10 @@
 //! The FMI-generic layer of an FMU written in Rust.
 //!
-//! A model implements [`fmi2::Model`] (its identity, its variables by value reference,
-//! initialization, stepping, the Model Exchange hooks, FMU-state snapshots) and its cdylib
-//! invokes [`export_fmi2!`] once, and likewise [`fmi3::Model`] and [`export_fmi3!`] for FMI
-//! 3.0 (the two sets of symbols can stand in one binary); everything between the master's C
-//! call and the model's method lives here:
+//! A model implements the version-neutral [`Model`] (its identity, its variables by value
+//! reference, initialization, stepping, the Model Exchange hooks, FMU-state snapshots) and its
+//! cdylib invokes [`export_fmi2!`] and [`export_fmi3!`] once each (the two sets of symbols
+//! stand in one binary); everything between the master's C call and the model's method lives
+//! here:
 //!
 //! - generic core, independent of the FMI version: [`status`] (status codes and the rich
 //!   result of every model method), [`c_args`] (C arrays and strings as checked Rust values),

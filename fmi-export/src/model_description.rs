@@ -147,4 +147,10 @@ pub(crate) mod tests {
         assert!(e.starts_with("value reference 1 is not an Integer variable"), "{e}");
         assert!(resolve(&VARIABLES, Kind::Boolean, &[0]).unwrap_err().contains("a Boolean"));
     }
+
+    #[test]
+    fn numbers_in_messages_are_plain_in_range_else_exponential() {
+        assert_eq!(Num(1e300).to_string(), "1e300");
+        assert_eq!(Num(0.25).to_string(), "0.25");
+    }
 }

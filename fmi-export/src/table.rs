@@ -833,8 +833,6 @@ mod tests {
         assert!(check_set(y, 0.0, true, ctx)
             .unwrap_err()
             .contains("y is an output and cannot be set"));
-        assert_eq!(Num(1e300).to_string(), "1e300");
-        assert_eq!(Num(0.25).to_string(), "0.25");
     }
 
     #[test]

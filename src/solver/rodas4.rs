@@ -34,7 +34,8 @@
 //! A second-order system that names its position/velocity pairs
 //! ([`OdeSystem::velocity_of`]) gets its stage matrices reduced to the
 //! velocities ([`SecondOrder`]): for the fibre chains half the dimension and
-//! a (4, 4) instead of a (7, 12) band, 3.5x cheaper LU, 1.6x cheaper solves.
+//! a (3, 3) band ([`OdeSystem::reduced_bandwidth`]) instead of a (7, 12) one
+//! (the cost of both: `benches/nalgebra_lu/measured.md`).
 
 use super::second_order::SecondOrder;
 use super::stepping::{Method, Stepper, FAC_MIN, SAFETY};

@@ -9,7 +9,7 @@
 
 use crate::common::fmi3::{array_vr, Instance, API, ERROR, OK, WARNING};
 use fibre_pendulum::fmi3::types::{Fmi3Instance, Fmi3Status};
-use fibre_pendulum::fmi3::variables::scalar;
+use fibre_pendulum::fmi3::variables::DESCRIPTION;
 use fibre_pendulum::model_description::{vr, Causality, Kind, Variability, VARIABLES};
 use fmi_export::fmi3::testkit::{
     allowed, check_against_table, context, invoke_model_independent, invoke_typed,
@@ -302,7 +302,7 @@ fn reconfiguration_mode_is_refused_without_tunable_structural_parameters() {
 fn settable_float64() -> Vec<(u32, Variability, &'static str)> {
     VARIABLES
         .iter()
-        .filter(|v| v.kind == Kind::Real && scalar(Kind::Real, v.vr).is_some())
+        .filter(|v| v.kind == Kind::Real && DESCRIPTION.scalar(Kind::Real, v.vr).is_some())
         .filter(|v| matches!(v.causality, Causality::Input | Causality::Parameter))
         .map(|v| (v.vr, v.variability, v.name))
         .collect()
