@@ -46,10 +46,12 @@ use super::excitation::Excitation;
 use super::fibre::{Element, FibreLaw, Vec2};
 use super::model::Model;
 use super::pendulum::{attachment, moment};
-use crate::banded::Banded;
+use crate::solver::Accelerations;
 
 /// A 2×2 matrix, row-major.
 type Mat2 = [[f64; 2]; 2];
+
+const ZERO: Mat2 = [[0.0; 2]; 2];
 
 /// Segment forces and their derivatives: `(T, ∂F/∂r, ∂F/∂w)` (row-major
 /// 2×2) on the branch `taut` ([`FibreLaw::branch_tension`]), `None` when the
@@ -122,91 +124,91 @@ impl Model {
         (block < 2 && i < self.layout.len()).then_some(i + 2)
     }
 
-    /// Adds `∂f/∂y` of [`Self::derivatives`] at `(t, y)` on the branches
-    /// `taut` to `jac`, which must be zero on entry (as
-    /// [`crate::solver::OdeSystem::jacobian`] provides) and have at least the
-    /// band [`Self::jacobian_bandwidth`].
-    pub fn jacobian(&self, exc: &Excitation, t: f64, y: &[f64], taut: &[bool], jac: &mut Banded) {
+    /// Writes the accelerations' Jacobians `K = ∂v̇/∂q` and `C = ∂v̇/∂v` of
+    /// [`Self::derivatives`] at `(t, y)` on the branches `taut` into `acc`,
+    /// every row once. Pairs are numbered as their positions lie in the state
+    /// ([`Layout::pair_of`](super::model::Layout::pair_of)); the band is [`Self::reduced_bandwidth`]. Each
+    /// segment's blocks are formed once, walking the chain from D to the
+    /// anchor: mass `j`'s rows follow from segments `j − 1` and `j`.
+    pub fn accelerations(
+        &self,
+        exc: &Excitation,
+        t: f64,
+        y: &[f64],
+        taut: &[bool],
+        acc: &mut Accelerations,
+    ) {
         let (n, lay, inv_m) = (self.layout.n, self.layout, self.inv_mass);
         let pend = lay.pendulum();
         let (phi, omega) = (y[pend], y[pend + 1]);
         let (d, dd) = attachment(self.p.d, phi, omega);
         let (s, c) = phi.sin_cos();
         let d_phi = [self.p.d * c, -self.p.d * s];
-        let inv_i = 1.0 / self.p.i_a;
-        jac.add(pend, pend + 1, 1.0);
-        jac.add(pend + 1, pend, self.p.m * self.p.g * 0.5 * self.p.l * c * inv_i);
-        for f in 0..2 {
-            for j in 1..=n {
-                let o = lay.mass(f, j);
-                jac.add(o, o + 2, 1.0);
-                jac.add(o + 1, o + 3, 1.0);
-            }
-        }
+        let p0 = lay.pair_of(pend);
+        // The pendulum's row: (∂/∂φ, ∂/∂ω) of I_A φ̈, then per fibre the
+        // columns of mass 1 (x, y) as (∂/∂x, ∂/∂ẋ).
+        let mut pendulum = (self.p.m * self.p.g * 0.5 * self.p.l * c, 0.0);
+        let mut first_mass = [[(0.0, 0.0); 2]; 2];
         for (f, &anchor) in self.anchors(exc, t).iter().enumerate() {
             let taut = &taut[f * (n + 1)..(f + 1) * (n + 1)];
-            // Segment ends: `None` is D for `from` and the anchor for `to`,
-            // else the offset of the mass.
-            let (mut from, mut from_mass) = ((d, dd), None);
+            // Segment j − 1's blocks, and ∂F_0/∂φ, ∂F_0/∂ω of segment 0.
+            let (mut prev, mut at_d) = ((ZERO, ZERO), ([0.0; 2], [0.0; 2]));
+            let mut from = (d, dd);
             for (j, &branch) in taut.iter().enumerate() {
-                let (to, to_mass) = if j < n {
+                let to = if j < n {
                     let o = lay.mass(f, j + 1);
-                    (([y[o], y[o + 1]], [y[o + 2], y[o + 3]]), Some(o))
+                    ([y[o], y[o + 1]], [y[o + 2], y[o + 3]])
                 } else {
-                    (anchor, None)
+                    anchor
                 };
                 let e = Element::between(from.0, from.1, to.0, to.1);
                 let w = [to.1[0] - from.1[0], to.1[1] - from.1[1]];
-                if let Some((tension, gr, gw)) = segment_blocks(&self.segment, &e, w, branch) {
-                    // Columns the force depends on, with ∂F/∂y_col.
-                    let mut cols = [(0usize, [0.0; 2]); 8];
-                    let mut m = 0;
-                    match from_mass {
-                        None => {
-                            let dp = mul(&gr, d_phi);
-                            let dv = mul(&gw, d);
-                            cols[0] = (pend, [omega * dv[0] - dp[0], omega * dv[1] - dp[1]]);
-                            let dw = mul(&gw, d_phi);
-                            cols[1] = (pend + 1, [-dw[0], -dw[1]]);
-                            m = 2;
-                        }
-                        Some(o) => {
-                            for a in 0..2 {
-                                cols[m] = (o + a, [-gr[0][a], -gr[1][a]]);
-                                cols[m + 1] = (o + 2 + a, [-gw[0][a], -gw[1][a]]);
-                                m += 2;
+                let (tension, gr, gw) =
+                    segment_blocks(&self.segment, &e, w, branch).unwrap_or((0.0, ZERO, ZERO));
+                if j == 0 {
+                    let (dp, dv, dw) = (mul(&gr, d_phi), mul(&gw, d), mul(&gw, d_phi));
+                    at_d = ([omega * dv[0] - dp[0], omega * dv[1] - dp[1]], [-dw[0], -dw[1]]);
+                    let force = [tension * e.unit[0], tension * e.unit[1]];
+                    pendulum.0 += moment(d_phi, force) + moment(d, at_d.0);
+                    pendulum.1 += moment(d, at_d.1);
+                    for (a, col) in first_mass[f].iter_mut().enumerate() {
+                        *col = (moment(d, [gr[0][a], gr[1][a]]), moment(d, [gw[0][a], gw[1][a]]));
+                    }
+                } else {
+                    // Node j is segment j − 1's far end (pulled by −F_{j−1})
+                    // and segment j's near end (pulled by F_j).
+                    let own = lay.pair_of(lay.mass(f, j));
+                    for r in 0..2 {
+                        let mut row = acc.row(own + r);
+                        for col in 0..2 {
+                            let k = -(prev.0[r][col] + gr[r][col]) * inv_m;
+                            row.add(own + col, k, -(prev.1[r][col] + gw[r][col]) * inv_m);
+                            if j < n {
+                                let next = lay.pair_of(lay.mass(f, j + 1));
+                                row.add(next + col, gr[r][col] * inv_m, gw[r][col] * inv_m);
+                            }
+                            if j > 1 {
+                                let back = lay.pair_of(lay.mass(f, j - 1));
+                                row.add(back + col, prev.0[r][col] * inv_m, prev.1[r][col] * inv_m);
                             }
                         }
-                    }
-                    if let Some(o) = to_mass {
-                        for a in 0..2 {
-                            cols[m] = (o + a, [gr[0][a], gr[1][a]]);
-                            cols[m + 1] = (o + 2 + a, [gw[0][a], gw[1][a]]);
-                            m += 2;
-                        }
-                    }
-                    let cols = &cols[..m];
-                    match from_mass {
-                        None => {
-                            let force = [tension * e.unit[0], tension * e.unit[1]];
-                            jac.add(pend + 1, pend, moment(d_phi, force) * inv_i);
-                            for &(col, df) in cols {
-                                jac.add(pend + 1, col, moment(d, df) * inv_i);
-                            }
-                        }
-                        Some(o) => {
-                            for &(col, df) in cols {
-                                jac.add_pair(o + 2, col, [df[0] * inv_m, df[1] * inv_m]);
-                            }
-                        }
-                    }
-                    if let Some(o) = to_mass {
-                        for &(col, df) in cols {
-                            jac.add_pair(o + 2, col, [-df[0] * inv_m, -df[1] * inv_m]);
+                        if j == 1 {
+                            row.add(p0, -at_d.0[r] * inv_m, -at_d.1[r] * inv_m);
                         }
                     }
                 }
-                (from, from_mass) = (to, to_mass);
+                (prev, from) = ((gr, gw), to);
+            }
+        }
+        let inv_i = 1.0 / self.p.i_a;
+        let mut row = acc.row(p0);
+        row.add(p0, pendulum.0 * inv_i, pendulum.1 * inv_i);
+        if n > 0 {
+            for (f, cols) in first_mass.iter().enumerate() {
+                let first = lay.pair_of(lay.mass(f, 1));
+                for (a, (k, c)) in cols.iter().enumerate() {
+                    row.add(first + a, k * inv_i, c * inv_i);
+                }
             }
         }
     }
@@ -267,7 +269,7 @@ mod tests {
     use crate::physics::parameters::Parameters;
     use crate::simulation::Rhs;
     use crate::solver::test_systems::Rng;
-    use crate::solver::{Dopri5, Outcome, Rodas4, SolverError, Tolerance};
+    use crate::solver::{Dopri5, Outcome, Rodas4, SecondOrder, SolverError, Tolerance};
 
     /// The branches eq. 2 selects at `(t, y)`.
     fn branches(m: &Model, exc: &Excitation, t: f64, y: &[f64]) -> Vec<bool> {
@@ -342,13 +344,30 @@ mod tests {
         (0..len).map(|i| (0..len).map(|k| cols[k][i]).collect()).collect()
     }
 
+    /// The full Jacobian (dense, row-major) from [`Model::accelerations`]:
+    /// `∂q̇/∂v = I`, `∂v̇/∂q = K`, `∂v̇/∂v = C`.
+    fn analytic(m: &Model, exc: &Excitation, t: f64, y: &[f64], taut: &[bool]) -> Vec<Vec<f64>> {
+        let len = y.len();
+        let (pos, vel): (Vec<_>, Vec<_>) =
+            (0..len).filter_map(|i| Some((i, m.velocity_of(i)?))).unzip();
+        let mut so = SecondOrder::new(pos.clone(), vel.clone(), m.reduced_bandwidth());
+        m.accelerations(exc, t, y, taut, &mut so.accelerations());
+        let mut full = vec![vec![0.0; len]; len];
+        for (a, (&qa, &va)) in pos.iter().zip(&vel).enumerate() {
+            full[qa][va] = 1.0;
+            for (b, (&qb, &vb)) in pos.iter().zip(&vel).enumerate() {
+                (full[va][qb], full[va][vb]) = so.entries(a, b);
+            }
+        }
+        full
+    }
+
     /// Checks the analytic Jacobian against central differences on random
     /// states, on the branches of the state or (`scramble`) random ones.
     /// Returns the number of slack segments seen.
     fn check_model(p: &Parameters, spread: f64, scramble: bool, seed: u64) -> usize {
         let m = Model::new(p);
         let exc = Excitation { x0: 0.02, f: 5.0, ..Default::default() };
-        let len = m.layout.len();
         let mut rng = Rng(seed);
         let (mut checked, mut slack) = (0, 0);
         while checked < 5 {
@@ -363,13 +382,12 @@ mod tests {
             }
             checked += 1;
             slack += taut.iter().filter(|b| !**b).count();
-            let mut jac = Banded::new(len, len - 1, len - 1);
-            m.jacobian(&exc, t, &y, &taut, &mut jac);
+            let jac = analytic(&m, &exc, t, &y, &taut);
             let fd = fd_jacobian(&m, &exc, t, &y, &taut);
             for (i, row) in fd.iter().enumerate() {
                 let scale = row.iter().fold(1.0f64, |s, v| s.max(v.abs()));
                 for (k, &v) in row.iter().enumerate() {
-                    let a = jac.get(i, k);
+                    let a = jac[i][k];
                     assert!(
                         (a - v).abs() <= 1e-6 * scale,
                         "n {} ({i}, {k}): analytic {a:e}, central difference {v:e}, row {scale:e}",
@@ -405,6 +423,7 @@ mod tests {
 
     #[test]
     fn band_is_as_the_layout_implies() {
+        // Central differences of entries the state does not reach are exactly zero.
         for (n, band) in [(0, (1, 1)), (1, (5, 4)), (2, (7, 5)), (3, (7, 5)), (10, (7, 5))] {
             let p = Parameters { n_masses: n, f_pre: 300.0, ..Parameters::default() };
             let m = Model::new(&p);
@@ -412,34 +431,29 @@ mod tests {
             let exc = Excitation { x0: 0.02, f: 5.0, ..Default::default() };
             let y = random_state(&m, &exc, 0.1, &mut Rng(99), 1e-3);
             let taut = vec![true; m.switch_count()];
+            let full = fd_jacobian(&m, &exc, 0.1, &y, &taut);
             let len = y.len();
-            let mut full = Banded::new(len, len - 1, len - 1);
-            m.jacobian(&exc, 0.1, &y, &taut, &mut full);
             let (mut kl, mut ku) = (0, 0);
-            for i in 0..len {
-                for j in 0..len {
-                    if full.get(i, j) != 0.0 {
-                        kl = kl.max(i.saturating_sub(j));
-                        ku = ku.max(j.saturating_sub(i));
-                    }
+            for (i, row) in full.iter().enumerate() {
+                for (j, _) in row.iter().enumerate().filter(|(_, v)| **v != 0.0) {
+                    kl = kl.max(i.saturating_sub(j));
+                    ku = ku.max(j.saturating_sub(i));
                 }
             }
             assert_eq!((kl, ku), band, "n = {n}: the band is tight");
-            // The pairs' band, in position order.
+            // The pairs' band, in position order, numbered as Layout::pair_of.
             let pairs: Vec<_> = (0..len).filter_map(|i| Some((i, m.velocity_of(i)?))).collect();
             let (mut rl, mut ru) = (0, 0);
-            for (a, &(_, va)) in pairs.iter().enumerate() {
+            for (a, &(qa, va)) in pairs.iter().enumerate() {
+                assert_eq!(m.layout.pair_of(qa), a, "n = {n}: state {qa}");
                 for (b, &(qb, vb)) in pairs.iter().enumerate() {
-                    if full.get(va, qb) != 0.0 || full.get(va, vb) != 0.0 {
+                    if full[va][qb] != 0.0 || full[va][vb] != 0.0 {
                         rl = rl.max(a.saturating_sub(b));
                         ru = ru.max(b.saturating_sub(a));
                     }
                 }
             }
             assert_eq!((rl, ru), m.reduced_bandwidth(), "n = {n}: the pairs' band is tight");
-            // ... and it fits a Banded of exactly that band.
-            let mut tight = Banded::new(len, band.0, band.1);
-            m.jacobian(&exc, 0.1, &y, &taut, &mut tight);
         }
     }
 

@@ -90,6 +90,15 @@ impl Layout {
         [pend, pend + 1].into_iter().chain(masses)
     }
 
+    /// The pair of the position state at offset `o` (`x` or `y` of a mass,
+    /// or φ): its rank among the position states, which come two in each
+    /// mass's `[x, y, ẋ, ẏ]` and one in `[φ, ω]`: `o/2` for `x` and φ,
+    /// `o/2 + 1` for `y`.
+    #[inline]
+    pub fn pair_of(&self, o: usize) -> usize {
+        o / 2 + o % 2
+    }
+
     /// `mass(fibre, j) = base + stride·j` (`base` may be below zero: `j ≥ 1`).
     #[inline]
     fn mass_base_stride(&self, fibre: usize) -> (isize, isize) {

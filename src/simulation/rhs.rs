@@ -3,11 +3,10 @@
 
 use std::cell::RefCell;
 
-use crate::banded::Banded;
 use crate::physics::chain::ChainBuffers;
 use crate::physics::excitation::Excitation;
 use crate::physics::model::Model;
-use crate::solver::OdeSystem;
+use crate::solver::{Accelerations, OdeSystem};
 
 /// The model, the excitation and the branches of eq. 2 form the ODE the
 /// solver integrates.
@@ -46,11 +45,6 @@ impl OdeSystem for Rhs<'_> {
         Some(self.model.jacobian_bandwidth())
     }
 
-    fn jacobian(&self, t: f64, y: &[f64], jac: &mut Banded) -> bool {
-        self.model.jacobian(self.excitation, t, y, self.taut, jac);
-        true
-    }
-
     fn time_derivative(&self, t: f64, y: &[f64], ft: &mut [f64]) -> bool {
         self.model.time_derivative(self.excitation, t, y, self.taut, ft);
         true
@@ -62,6 +56,11 @@ impl OdeSystem for Rhs<'_> {
 
     fn reduced_bandwidth(&self) -> Option<(usize, usize)> {
         Some(self.model.reduced_bandwidth())
+    }
+
+    fn accelerations(&self, t: f64, y: &[f64], acc: &mut Accelerations) -> bool {
+        self.model.accelerations(self.excitation, t, y, self.taut, acc);
+        true
     }
 
     fn switch_count(&self) -> usize {

@@ -23,7 +23,7 @@ pub(crate) mod test_systems;
 
 pub use dopri5::Dopri5;
 pub use rodas4::Rodas4;
-pub use second_order::SecondOrder;
+pub use second_order::{Accelerations, SecondOrder};
 pub use stepping::{Method, Stepper};
 
 use crate::banded::Banded;
@@ -61,11 +61,19 @@ pub trait OdeSystem {
     }
 
     /// For a system with [`Self::velocity_of`]: `(kl, ku)` of the
-    /// accelerations' dependence on the pairs, numbered by position index:
-    /// `∂v̇_a/∂(q_b, v_b) = 0` unless `b − ku <= a <= b + kl`. `None`: what
-    /// [`Self::bandwidth`] implies (wider).
+    /// accelerations' dependence on the pairs, numbered in the order of their
+    /// positions among the states: `∂v̇_a/∂(q_b, v_b) = 0` unless
+    /// `b − ku <= a <= b + kl`. `None`: the solver does not reduce.
     fn reduced_bandwidth(&self) -> Option<(usize, usize)> {
         None
+    }
+
+    /// For a system with [`Self::reduced_bandwidth`]: writes every row of
+    /// the accelerations' Jacobians `K = ∂v̇/∂q`, `C = ∂v̇/∂v` at `(t, y)`
+    /// into `acc`. Returns `false` when the system does not provide them
+    /// (the solver then takes them from the full Jacobian).
+    fn accelerations(&self, _t: f64, _y: &[f64], _acc: &mut Accelerations) -> bool {
+        false
     }
 
     /// Number of switching functions `g_i(t, y)`. A non-smooth system keeps

@@ -154,7 +154,7 @@ impl Method for Rodas4Method {
         }
         if !self.structure_read {
             self.structure_read = true;
-            self.second = SecondOrder::for_system(sys, &self.jac);
+            self.second = SecondOrder::for_system(sys, self.f0.len());
         }
         // The right-hand side may have changed since the last call (inputs,
         // parameters, branches): evaluate everything at the start point afresh.
@@ -254,9 +254,15 @@ impl Rodas4Method {
     /// With `f0 = f(t, y)`: the Jacobian and `∂f/∂t` at `(t, y)`, from the
     /// system if it provides them, else by finite differences.
     fn prepare<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64], stats: &mut Stats) {
-        self.jac.fill_zero();
-        if !sys.jacobian(t, y, &mut self.jac) {
-            self.numerical_jacobian(sys, t, y, stats);
+        let reduced = self.second.as_mut();
+        if !reduced.is_some_and(|r| sys.accelerations(t, y, &mut r.accelerations())) {
+            self.jac.fill_zero();
+            if !sys.jacobian(t, y, &mut self.jac) {
+                self.numerical_jacobian(sys, t, y, stats);
+            }
+            if let Some(reduced) = &mut self.second {
+                reduced.gather(&self.jac);
+            }
         }
         if sys.time_derivative(t, y, &mut self.ft) {
             return;
@@ -330,7 +336,7 @@ fn stages<S: OdeSystem>(
 ) -> f64 {
     let alpha = 1.0 / (h * GAMMA);
     let factored = match &mut m.second {
-        Some(reduced) => reduced.factor(&m.jac, alpha),
+        Some(reduced) => reduced.factor(alpha),
         None => {
             m.lu.assign_shifted(&m.jac, -1.0, alpha);
             m.lu.lu_factor()
@@ -627,6 +633,9 @@ mod tests {
         }
         fn velocity_of(&self, i: usize) -> Option<usize> {
             (self.second && i % 2 == 0).then_some(i + 1)
+        }
+        fn reduced_bandwidth(&self) -> Option<(usize, usize)> {
+            self.second.then_some((1, 1))
         }
     }
 

@@ -6,8 +6,9 @@ use crate::banded::{Banded, Singular};
 
 /// Solves `(αI − J) x = b` when the system is a first-order form of a
 /// second-order one: states pair up as positions `q_a` and velocities `v_a`
-/// with `dq_a/dt = v_a`, so `J = [[0, I], [K, C]]` in `(q, v)` order. The
-/// positions are eliminated (Schur complement of the block `αI`):
+/// with `dq_a/dt = v_a`, so `J = [[0, I], [K, C]]` in `(q, v)` order, with
+/// the accelerations' Jacobians `K = ∂v̇/∂q` and `C = ∂v̇/∂v`. The positions
+/// are eliminated (Schur complement of the block `αI`):
 ///
 /// ```text
 /// α dq − dv = b_q,  −K dq + (αI − C) dv = b_v
@@ -15,23 +16,18 @@ use crate::banded::{Banded, Singular};
 /// ```
 ///
 /// The reduced matrix has half the dimension and, for chains, less than half
-/// the band; its LU and solves cost a fraction of the full ones.
+/// the band; its LU and solves cost a fraction of the full ones. `K` and `C`
+/// come from the system ([`OdeSystem::accelerations`]) or, failing that, from
+/// its full Jacobian ([`Self::gather`]). Pairs are numbered in the order of
+/// their positions among the states.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SecondOrder {
     pos: Vec<usize>,
     vel: Vec<usize>,
-    /// Lower band and row width `kl + ku + 1` of the reduced matrices.
-    kl: usize,
-    w: usize,
-    /// Gather lists: `(k index, jac index)` of `K_ab = J[v_a, q_b]`,
-    /// `(s index, jac index)` of `C_ab = J[v_a, v_b]`, `(s index, k index)`,
-    /// and the s indices of the diagonal.
-    k_from_jac: Vec<(usize, usize)>,
-    s_from_jac: Vec<(usize, usize)>,
-    s_from_k: Vec<(usize, usize)>,
-    s_diag: Vec<usize>,
-    /// `K` by diagonals: entry `(a, a − kl + t)` at `t · m + a`.
+    /// `K` and `C` row by row: row `a` of `w = kl + ku + 1` entries, columns
+    /// `a − kl ..= a + ku` (those outside the matrix zero).
     k: Vec<f64>,
+    c: Vec<f64>,
     /// `α² I − α C − K`, factorised.
     s: Banded,
     alpha: f64,
@@ -42,56 +38,19 @@ pub struct SecondOrder {
 
 impl SecondOrder {
     /// The solver for positions `pos[a]` with velocities `vel[a]` (together
-    /// all states) and Jacobians stored like `jac`. The reduced band is the
-    /// widest one the band of `jac` allows, or `band` where narrower
-    /// ([`OdeSystem::reduced_bandwidth`]). Allocates here only.
-    pub fn new(
-        pos: Vec<usize>,
-        vel: Vec<usize>,
-        jac: &Banded,
-        band: Option<(usize, usize)>,
-    ) -> Self {
+    /// all states) whose accelerations depend on the pairs within the band
+    /// `(kl, ku)` (numbered by `a`). Allocates here only.
+    pub fn new(pos: Vec<usize>, vel: Vec<usize>, (kl, ku): (usize, usize)) -> Self {
         let m = pos.len();
-        assert!(vel.len() == m && 2 * m == jac.dim(), "every state is a position or its velocity");
-        let (mut kl, mut ku) = (0, 0);
-        for a in 0..m {
-            for b in 0..m {
-                if jac.in_band(vel[a], pos[b]) || jac.in_band(vel[a], vel[b]) {
-                    kl = kl.max(a.saturating_sub(b));
-                    ku = ku.max(b.saturating_sub(a));
-                }
-            }
-        }
-        if let Some((bl, bu)) = band {
-            (kl, ku) = (kl.min(bl), ku.min(bu));
-        }
+        assert_eq!(vel.len(), m, "every state is a position or its velocity");
         let s = Banded::new(m, kl, ku);
+        let (kl, ku) = s.bandwidth();
         let w = kl + ku + 1;
-        let (mut k_from_jac, mut s_from_jac, mut s_from_k) = (Vec::new(), Vec::new(), Vec::new());
-        for a in 0..m {
-            for t in 0..w {
-                let Some(b) = (a + t).checked_sub(kl).filter(|&b| b < m) else { continue };
-                let (at, si) = (t * m + a, s.index(a, b));
-                if jac.in_band(vel[a], pos[b]) {
-                    k_from_jac.push((at, jac.index(vel[a], pos[b])));
-                    s_from_k.push((si, at));
-                }
-                if jac.in_band(vel[a], vel[b]) {
-                    s_from_jac.push((si, jac.index(vel[a], vel[b])));
-                }
-            }
-        }
-        let s_diag = (0..m).map(|a| s.index(a, a)).collect();
         Self {
             pos,
             vel,
-            kl,
-            w,
-            k_from_jac,
-            s_from_jac,
-            s_from_k,
-            s_diag,
             k: vec![0.0; m * w],
+            c: vec![0.0; m * w],
             s,
             alpha: 0.0,
             q: vec![0.0; m + w],
@@ -100,18 +59,15 @@ impl SecondOrder {
     }
 
     /// The reduction for `sys` when every state is a position or the
-    /// velocity of exactly one ([`OdeSystem::velocity_of`]), Jacobians
-    /// stored like `jac`; `None` otherwise.
-    pub fn for_system<S: OdeSystem>(sys: &S, jac: &Banded) -> Option<Self> {
-        let n = jac.dim();
-        // The reduced band is found in O(n²), once.
-        if n > 8192 {
-            return None;
-        }
-        let (mut pos, mut vel, mut is_vel) = (Vec::new(), Vec::new(), vec![false; n]);
-        for i in 0..n {
+    /// velocity of exactly one ([`OdeSystem::velocity_of`]) and the
+    /// accelerations' band is known ([`OdeSystem::reduced_bandwidth`]);
+    /// `None` otherwise.
+    pub fn for_system<S: OdeSystem>(sys: &S, dim: usize) -> Option<Self> {
+        let band = sys.reduced_bandwidth()?;
+        let (mut pos, mut vel, mut is_vel) = (Vec::new(), Vec::new(), vec![false; dim]);
+        for i in 0..dim {
             if let Some(v) = sys.velocity_of(i) {
-                if v >= n || v == i || is_vel[v] {
+                if v >= dim || v == i || is_vel[v] {
                     return None;
                 }
                 is_vel[v] = true;
@@ -119,9 +75,7 @@ impl SecondOrder {
                 vel.push(v);
             }
         }
-        let band = sys.reduced_bandwidth();
-        (2 * pos.len() == n && pos.iter().all(|&p| !is_vel[p]))
-            .then(|| Self::new(pos, vel, jac, band))
+        (2 * pos.len() == dim && pos.iter().all(|&p| !is_vel[p])).then(|| Self::new(pos, vel, band))
     }
 
     /// `(kl, ku)` of the reduced matrix.
@@ -129,9 +83,42 @@ impl SecondOrder {
         self.s.bandwidth()
     }
 
-    /// Forms and factorises the reduced matrix of `αI − jac` (`α > 0`).
-    pub fn factor(&mut self, jac: &Banded, alpha: f64) -> Result<(), Singular> {
-        reduced_factor(self, jac, alpha)
+    /// `K` and `C` for the system to write ([`OdeSystem::accelerations`]).
+    pub fn accelerations(&mut self) -> Accelerations<'_> {
+        let (kl, ku) = self.s.bandwidth();
+        Accelerations { kl, w: kl + ku + 1, k: &mut self.k, c: &mut self.c }
+    }
+
+    /// `(K_ab, C_ab)` as last written.
+    pub fn entries(&self, a: usize, b: usize) -> (f64, f64) {
+        let (kl, ku) = self.s.bandwidth();
+        match (b + kl).checked_sub(a).filter(|&t| t <= kl + ku && b < self.pos.len()) {
+            Some(t) => {
+                let i = a * (kl + ku + 1) + t;
+                (self.k[i], self.c[i])
+            }
+            None => (0.0, 0.0),
+        }
+    }
+
+    /// `K` and `C` from the full Jacobian `jac` of the system (entries
+    /// outside the reduced band are dropped: the system declared them zero).
+    pub fn gather(&mut self, jac: &Banded) {
+        let (kl, ku) = self.s.bandwidth();
+        let (pos, vel) = (self.pos.clone(), self.vel.clone());
+        let mut acc = self.accelerations();
+        for (a, &va) in vel.iter().enumerate() {
+            let mut row = acc.row(a);
+            for b in a.saturating_sub(kl)..=(a + ku).min(pos.len() - 1) {
+                row.add(b, jac.get(va, pos[b]), jac.get(va, vel[b]));
+            }
+        }
+    }
+
+    /// Forms and factorises `α² I − α C − K` (`α > 0`), the reduced matrix of
+    /// `αI − J`.
+    pub fn factor(&mut self, alpha: f64) -> Result<(), Singular> {
+        reduced_factor(self, alpha)
     }
 
     /// Solves `(αI − J) x = b` in place with the factors of [`Self::factor`].
@@ -140,23 +127,70 @@ impl SecondOrder {
     }
 }
 
+/// The accelerations' Jacobians `K = ∂v̇/∂q` and `C = ∂v̇/∂v` of a
+/// [`SecondOrder`] system, written row by row: row `a` is the acceleration
+/// of pair `a`, column `b` the position (for `K`) or velocity (for `C`) of
+/// pair `b`.
+pub struct Accelerations<'a> {
+    kl: usize,
+    w: usize,
+    k: &'a mut [f64],
+    c: &'a mut [f64],
+}
+
+impl Accelerations<'_> {
+    /// Row `a` of `K` and `C`, cleared: every row is written once, so no
+    /// pass clears the whole band first.
+    #[inline]
+    pub fn row(&mut self, a: usize) -> Row<'_> {
+        let span = a * self.w..(a + 1) * self.w;
+        let (k, c) = (&mut self.k[span.clone()], &mut self.c[span]);
+        k.fill(0.0);
+        c.fill(0.0);
+        Row { first: a.wrapping_sub(self.kl), k, c }
+    }
+}
+
+/// One row of [`Accelerations`].
+pub struct Row<'a> {
+    /// The column of the row's first entry (`a − kl`, wrapping below zero).
+    first: usize,
+    k: &'a mut [f64],
+    c: &'a mut [f64],
+}
+
+impl Row<'_> {
+    /// Adds `dk` to `K_ab` and `dc` to `C_ab`; `b` must lie in the band.
+    #[inline]
+    pub fn add(&mut self, b: usize, dk: f64, dc: f64) {
+        let t = b.wrapping_sub(self.first);
+        self.k[t] += dk;
+        self.c[t] += dc;
+    }
+}
+
 crate::simd::multiversion! {
 /// [`SecondOrder::factor`] in the versions of [`crate::simd`].
-fn reduced_factor(so: &mut SecondOrder, jac: &Banded, alpha: f64) -> Result<(), Singular> {
+fn reduced_factor(so: &mut SecondOrder, alpha: f64) -> Result<(), Singular> {
     so.alpha = alpha;
-    let (s, k, j) = (&mut so.s.data, &mut so.k, &jac.data);
-    for &(at, ji) in &so.k_from_jac {
-        k[at] = j[ji];
-    }
-    s.fill(0.0);
-    for &(si, ji) in &so.s_from_jac {
-        s[si] = -alpha * j[ji];
-    }
-    for &(si, at) in &so.s_from_k {
-        s[si] -= k[at];
-    }
-    for &si in &so.s_diag {
-        s[si] += alpha * alpha;
+    let m = so.pos.len();
+    let (kl, ku) = so.s.bandwidth();
+    let (w, ld) = (kl + ku + 1, 2 * kl + ku + 1);
+    let a2 = alpha * alpha;
+    // Column by column of the band storage: the fill-in rows of the LU
+    // cleared, then entry (a, b) from row a's slot t = b − a + kl.
+    for (b, col) in so.s.data.chunks_exact_mut(ld).enumerate() {
+        col[..kl].fill(0.0);
+        for (r, s) in col[kl..].iter_mut().enumerate() {
+            // Storage row kl + r holds (a, b) with a = b − ku + r.
+            let Some(a) = (b + r).checked_sub(ku).filter(|&a| a < m) else {
+                *s = 0.0;
+                continue;
+            };
+            let i = a * w + (w - 1 - r);
+            *s = -alpha * so.c[i] - so.k[i];
+        }
+        col[kl + ku] += a2;
     }
     so.s.lu_factor()
 }
@@ -165,18 +199,23 @@ fn reduced_factor(so: &mut SecondOrder, jac: &Banded, alpha: f64) -> Result<(), 
 crate::simd::multiversion! {
 /// [`SecondOrder::solve`] in the versions of [`crate::simd`].
 fn reduced_solve(so: &mut SecondOrder, b: &mut [f64]) {
-    let (m, w, kl, alpha) = (so.pos.len(), so.w, so.kl, so.alpha);
+    let (m, alpha) = (so.pos.len(), so.alpha);
+    let (kl, ku) = so.s.bandwidth();
     for (q, &p) in so.q[kl..kl + m].iter_mut().zip(&so.pos) {
         *q = b[p];
     }
     for (r, &v) in so.r.iter_mut().zip(&so.vel) {
         *r = alpha * b[v];
     }
-    // K b_q diagonal by diagonal: independent rows, no long sum chains.
-    for t in 0..w {
-        let (k, q) = (&so.k[t * m..(t + 1) * m], &so.q[t..t + m]);
-        for ((r, k), q) in so.r.iter_mut().zip(k).zip(q) {
-            *r += k * q;
+    // K b_q row by row: row a's slots against b_q[a − kl ..= a + ku].
+    match kl + ku + 1 {
+        7 => rows_times::<7>(&so.k, &so.q, &mut so.r),
+        5 => rows_times::<5>(&so.k, &so.q, &mut so.r),
+        1 => rows_times::<1>(&so.k, &so.q, &mut so.r),
+        w => {
+            for (a, (r, k)) in so.r.iter_mut().zip(so.k.chunks_exact(w)).enumerate() {
+                *r += k.iter().zip(&so.q[a..a + w]).map(|(k, q)| k * q).sum::<f64>();
+            }
         }
     }
     so.s.solve(&mut so.r);
@@ -186,6 +225,20 @@ fn reduced_solve(so: &mut SecondOrder, b: &mut [f64]) {
         b[v] = dv;
     }
 }
+}
+
+/// `r += K q` for `K` stored by rows of `W` slots against the padded `q`.
+#[inline(always)]
+fn rows_times<const W: usize>(k: &[f64], q: &[f64], r: &mut [f64]) {
+    for (a, (r, k)) in r.iter_mut().zip(k.chunks_exact(W)).enumerate() {
+        let (k, q): (&[f64; W], &[f64; W]) =
+            (k.try_into().unwrap(), q[a..a + W].try_into().unwrap());
+        let mut sum = 0.0;
+        for t in 0..W {
+            sum += k[t] * q[t];
+        }
+        *r += sum;
+    }
 }
 
 #[cfg(test)]
@@ -228,13 +281,23 @@ mod tests {
         for (pairs, kl, ku) in [(chain, 7, 5), (interleaved, 3, 3)] {
             let jac = second_order_jacobian(&mut rng, &pairs, kl, ku);
             let n = jac.dim();
+            // The pairs' band the full band implies.
+            let (mut rl, mut ru) = (0, 0);
+            for (a, &(_, va)) in pairs.iter().enumerate() {
+                for (b, &(qb, vb)) in pairs.iter().enumerate() {
+                    if jac.in_band(va, qb) || jac.in_band(va, vb) {
+                        (rl, ru) = (rl.max(a.saturating_sub(b)), ru.max(b.saturating_sub(a)));
+                    }
+                }
+            }
             let (pos, vel) = pairs.iter().copied().unzip();
-            let mut so = SecondOrder::new(pos, vel, &jac, None);
+            let mut so = SecondOrder::new(pos, vel, (rl, ru));
+            so.gather(&jac);
             for alpha in [1e-2, 1.0, 4e4] {
                 let mut full = Banded::new(n, kl, ku);
                 full.assign_shifted(&jac, -1.0, alpha);
                 full.lu_factor().unwrap();
-                so.factor(&jac, alpha).unwrap();
+                so.factor(alpha).unwrap();
                 let b: Vec<f64> = (0..n).map(|_| rng.next()).collect();
                 let (mut x, mut y) = (b.clone(), b.clone());
                 full.solve(&mut x);

@@ -77,10 +77,12 @@ fn main() {
         });
 
         let (pos, vel): (Vec<_>, Vec<_>) = pairs.iter().copied().unzip();
-        let mut so = SecondOrder::new(pos, vel, &jac);
+        // The full band (7, 5), filled at random, couples pairs up to four apart.
+        let mut so = SecondOrder::new(pos, vel, (4, 4));
+        so.gather(&jac);
         let mut xs = b.clone();
         let t_second = time(2000, || {
-            so.factor(&jac, alpha).unwrap();
+            so.factor(alpha).unwrap();
             for _ in 0..6 {
                 xs.copy_from_slice(&b);
                 so.solve(&mut xs);
