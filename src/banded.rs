@@ -218,11 +218,101 @@ impl Banded {
         match (self.kl, self.kl + self.ku) {
             (1, 2) => self.solve_with::<1, 2>(b, true),
             (2, 4) => self.solve_with::<2, 4>(b, true),
-            (3, 6) => self.solve_with::<3, 6>(b, true),
+            (3, 6) => self.solve_3_6(b),
             (4, 8) => self.solve_with::<4, 8>(b, true),
             (5, 9) => self.solve_with::<5, 9>(b, true),
             (7, 12) => self.solve_with::<7, 12>(b, true),
             _ => self.solve_with::<1, 1>(b, false),
+        }
+    }
+
+    /// [`Self::solve`] for `kl = 3`, `kl + ku = 6` (the reduced band of the
+    /// fibre chains) with the rows the next columns update held in scalar
+    /// registers: the forward pass carries rows `j ..= j + 3`, the back
+    /// substitution rows `j − 6 ..= j`, each shifted by one a column, so a row
+    /// is loaded and stored once instead of once a column (the
+    /// store-and-reload was the latency chain of the solve; arrays as windows
+    /// went through the stack, scalars do not). The operations are those of
+    /// [`Self::solve_with`], in the same order: the same bits. The last
+    /// columns of each pass, where the window would leave the matrix, are
+    /// [`Self::solve_with`]'s.
+    #[inline(always)]
+    fn solve_3_6(&self, b: &mut [f64]) {
+        let (n, ld) = (self.n, self.ld);
+        if n <= 7 {
+            return self.solve_with::<3, 6>(b, true);
+        }
+        let a = &self.data[..];
+        let b = &mut b[..n];
+        // Forward: `cur` is row j, x0..x2 rows j + 1 ..= j + 3.
+        let (mut cur, mut x0, mut x1, mut x2) = (b[0], b[1], b[2], b[3]);
+        let mut j = 0;
+        while j + 4 < n {
+            match self.pivots[j] - j {
+                0 => {}
+                1 => std::mem::swap(&mut cur, &mut x0),
+                2 => std::mem::swap(&mut cur, &mut x1),
+                _ => std::mem::swap(&mut cur, &mut x2),
+            }
+            b[j] = cur;
+            let col = j * ld + 6;
+            let m: &[f64; 3] = a[col + 1..col + 4].try_into().unwrap();
+            (cur, x0, x1, x2) = (x0 - m[0] * cur, x1 - m[1] * cur, x2 - m[2] * cur, b[j + 4]);
+            j += 1;
+        }
+        b[j..j + 4].copy_from_slice(&[cur, x0, x1, x2]);
+        self.forward_from(b, j);
+        // Back substitution: `cur` is row j, x0..x5 rows j − 6 ..= j − 1.
+        let mut j = n - 1;
+        let mut cur = b[j];
+        let [mut x0, mut x1, mut x2, mut x3, mut x4, mut x5]: [f64; 6] =
+            b[j - 6..j].try_into().unwrap();
+        while j > 6 {
+            b[j] = cur * self.inv_diag[j];
+            // U's columns are scaled by 1/U_jj: the update takes row j before it.
+            let col = j * ld + 6;
+            let u: &[f64; 6] = a[col - 6..col].try_into().unwrap();
+            let y = [
+                x0 - u[0] * cur,
+                x1 - u[1] * cur,
+                x2 - u[2] * cur,
+                x3 - u[3] * cur,
+                x4 - u[4] * cur,
+                x5 - u[5] * cur,
+            ];
+            (cur, x5, x4, x3, x2, x1, x0) = (y[5], y[4], y[3], y[2], y[1], y[0], b[j - 7]);
+            j -= 1;
+        }
+        b[j] = cur;
+        b[j - 6..j].copy_from_slice(&[x0, x1, x2, x3, x4, x5]);
+        self.back_from(b, j);
+    }
+
+    /// The forward pass of [`Self::solve_with`] from column `j0` on.
+    fn forward_from(&self, b: &mut [f64], j0: usize) {
+        let (n, kl, ld) = (self.n, self.kl, self.ld);
+        let kv = kl + self.ku;
+        for j in j0..n.saturating_sub(1) {
+            let km = kl.min(n - 1 - j);
+            b.swap(j, self.pivots[j]);
+            let (cur, col) = (b[j], j * ld + kv);
+            for (x, m) in b[j + 1..=j + km].iter_mut().zip(&self.data[col + 1..=col + km]) {
+                *x -= m * cur;
+            }
+        }
+    }
+
+    /// The back substitution of [`Self::solve_with`] from column `j0` down.
+    fn back_from(&self, b: &mut [f64], j0: usize) {
+        let (kv, ld) = (self.kl + self.ku, self.ld);
+        for j in (0..=j0).rev() {
+            let col = j * ld + kv;
+            let bj = b[j];
+            b[j] = bj * self.inv_diag[j];
+            let lo = j.saturating_sub(kv);
+            for (x, u) in b[lo..j].iter_mut().zip(&self.data[col - (j - lo)..col]) {
+                *x -= u * bj;
+            }
         }
     }
 
@@ -349,9 +439,20 @@ mod tests {
 
     #[test]
     fn matches_dense_solve_on_dominant_matrices() {
-        for (n, kl, ku) in
-            [(1, 0, 0), (5, 1, 1), (40, 7, 5), (82, 7, 5), (30, 0, 3), (30, 4, 0), (42, 5, 4)]
-        {
+        for (n, kl, ku) in [
+            (1, 0, 0),
+            (5, 1, 1),
+            (40, 7, 5),
+            (82, 7, 5),
+            (30, 0, 3),
+            (30, 4, 0),
+            (42, 5, 4),
+            (201, 3, 3),
+            (7, 3, 3),
+            (8, 3, 3),
+            (9, 2, 2),
+            (30, 2, 2),
+        ] {
             check(n, kl, ku, 1.0, 7 + n as u64);
         }
     }
@@ -370,6 +471,9 @@ mod tests {
             (42, 5, 4),
             (17, 1, 1),
             (3, 9, 9),
+            (201, 3, 3),
+            (8, 3, 3),
+            (30, 2, 2),
         ] {
             for seed in 1..5 {
                 check(n, kl, ku, 0.0, seed * 1000 + n as u64);

@@ -127,6 +127,11 @@ pub struct Rodas4Method {
     work: Vec<f64>,
     /// Increments of the finite-difference Jacobian.
     delta: Vec<f64>,
+    /// The dense output's sums of the last step ([`Self::interpolate`]),
+    /// and whether they are formed.
+    c3: Vec<f64>,
+    c4: Vec<f64>,
+    dense_ready: bool,
     /// The reduced linear solver of a second-order system
     /// ([`OdeSystem::velocity_of`]), read on the first call.
     second: Option<SecondOrder>,
@@ -245,6 +250,9 @@ impl Rodas4Method {
             stage: v(),
             work: v(),
             delta: v(),
+            c3: v(),
+            c4: v(),
+            dense_ready: false,
             second: None,
             structure_read: false,
             fresh: false,
@@ -307,16 +315,25 @@ impl Rodas4Method {
     }
 
     /// The state at `t + θh` of the step just taken from `y` (to `y_1` in
-    /// `stage`, stages in `k`), into `work` (`rodas.f`, `CONTRO`).
+    /// `stage`, stages in `k`), into `work` (`rodas.f`, `CONTRO`). The
+    /// θ-independent sums `Σ d2_j k_j`, `Σ d3_j k_j` are formed once a step,
+    /// at the first call: locating a switch evaluates many θ.
     fn interpolate(&mut self, y: &[f64], theta: f64) {
         let n = y.len();
-        let [k1, k2, k3, k4, k5, _] = self.k.each_ref().map(|k| &k[..n]);
+        if !self.dense_ready {
+            self.dense_ready = true;
+            let [k1, k2, k3, k4, k5, _] = self.k.each_ref().map(|k| &k[..n]);
+            let (c3, c4) = (&mut self.c3[..n], &mut self.c4[..n]);
+            for i in 0..n {
+                c3[i] = D21 * k1[i] + D22 * k2[i] + D23 * k3[i] + D24 * k4[i] + D25 * k5[i];
+                c4[i] = D31 * k1[i] + D32 * k2[i] + D33 * k3[i] + D34 * k4[i] + D35 * k5[i];
+            }
+        }
         let (out, y1) = (&mut self.work[..n], &self.stage[..n]);
+        let (c3, c4) = (&self.c3[..n], &self.c4[..n]);
         let th1 = 1.0 - theta;
         for i in 0..n {
-            let c3 = D21 * k1[i] + D22 * k2[i] + D23 * k3[i] + D24 * k4[i] + D25 * k5[i];
-            let c4 = D31 * k1[i] + D32 * k2[i] + D33 * k3[i] + D34 * k4[i] + D35 * k5[i];
-            out[i] = th1 * y[i] + theta * (y1[i] + th1 * (c3 + theta * c4));
+            out[i] = th1 * y[i] + theta * (y1[i] + th1 * (c3[i] + theta * c4[i]));
         }
     }
 }
@@ -334,6 +351,7 @@ fn stages<S: OdeSystem>(
     h: f64,
     st: &mut Stats,
 ) -> f64 {
+    m.dense_ready = false;
     let alpha = 1.0 / (h * GAMMA);
     let factored = match &mut m.second {
         Some(reduced) => reduced.factor(alpha),

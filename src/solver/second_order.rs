@@ -24,10 +24,9 @@ use crate::banded::{Banded, Singular};
 pub struct SecondOrder {
     pos: Vec<usize>,
     vel: Vec<usize>,
-    /// `K` and `C` row by row: row `a` of `w = kl + ku + 1` entries, columns
-    /// `a − kl ..= a + ku` (those outside the matrix zero).
-    k: Vec<f64>,
-    c: Vec<f64>,
+    /// `K` and `C`, in the layout of `s` (their fill-in rows zero).
+    k: Banded,
+    c: Banded,
     /// `α² I − α C − K`, factorised.
     s: Banded,
     alpha: f64,
@@ -45,17 +44,8 @@ impl SecondOrder {
         assert_eq!(vel.len(), m, "every state is a position or its velocity");
         let s = Banded::new(m, kl, ku);
         let (kl, ku) = s.bandwidth();
-        let w = kl + ku + 1;
-        Self {
-            pos,
-            vel,
-            k: vec![0.0; m * w],
-            c: vec![0.0; m * w],
-            s,
-            alpha: 0.0,
-            q: vec![0.0; m + w],
-            r: vec![0.0; m],
-        }
+        let (k, c, q, r) = (s.clone(), s.clone(), vec![0.0; m + kl + ku], vec![0.0; m]);
+        Self { pos, vel, k, c, s, alpha: 0.0, q, r }
     }
 
     /// The reduction for `sys` when every state is a position or the
@@ -85,20 +75,12 @@ impl SecondOrder {
 
     /// `K` and `C` for the system to write ([`OdeSystem::accelerations`]).
     pub fn accelerations(&mut self) -> Accelerations<'_> {
-        let (kl, ku) = self.s.bandwidth();
-        Accelerations { kl, w: kl + ku + 1, k: &mut self.k, c: &mut self.c }
+        Accelerations { k: &mut self.k, c: &mut self.c }
     }
 
     /// `(K_ab, C_ab)` as last written.
     pub fn entries(&self, a: usize, b: usize) -> (f64, f64) {
-        let (kl, ku) = self.s.bandwidth();
-        match (b + kl).checked_sub(a).filter(|&t| t <= kl + ku && b < self.pos.len()) {
-            Some(t) => {
-                let i = a * (kl + ku + 1) + t;
-                (self.k[i], self.c[i])
-            }
-            None => (0.0, 0.0),
-        }
+        (self.k.get(a, b), self.c.get(a, b))
     }
 
     /// `K` and `C` from the full Jacobian `jac` of the system (entries
@@ -132,10 +114,8 @@ impl SecondOrder {
 /// of pair `a`, column `b` the position (for `K`) or velocity (for `C`) of
 /// pair `b`.
 pub struct Accelerations<'a> {
-    kl: usize,
-    w: usize,
-    k: &'a mut [f64],
-    c: &'a mut [f64],
+    k: &'a mut Banded,
+    c: &'a mut Banded,
 }
 
 impl Accelerations<'_> {
@@ -143,18 +123,28 @@ impl Accelerations<'_> {
     /// pass clears the whole band first.
     #[inline]
     pub fn row(&mut self, a: usize) -> Row<'_> {
-        let span = a * self.w..(a + 1) * self.w;
-        let (k, c) = (&mut self.k[span.clone()], &mut self.c[span]);
-        k.fill(0.0);
-        c.fill(0.0);
-        Row { first: a.wrapping_sub(self.kl), k, c }
+        let ((kl, ku), m) = (self.k.bandwidth(), self.k.dim());
+        let first = a.wrapping_sub(kl);
+        // Row a's entries lie a column apart: ld − 1 apart in the storage.
+        let stride = 2 * kl + ku;
+        let (k, c) = (&mut self.k.data, &mut self.c.data);
+        for b in a.saturating_sub(kl)..=(a + ku).min(m - 1) {
+            let i = b * stride + kl + ku + a;
+            (k[i], c[i]) = (0.0, 0.0);
+        }
+        let start = first.wrapping_mul(stride).wrapping_add(kl + ku + a);
+        Row { first, width: kl + ku + 1, start, stride, k, c }
     }
 }
 
 /// One row of [`Accelerations`].
 pub struct Row<'a> {
-    /// The column of the row's first entry (`a − kl`, wrapping below zero).
+    /// The row's first column in the band (`a − kl`, wrapping below zero),
+    /// the band's width, and where that column's entry would be stored.
     first: usize,
+    width: usize,
+    start: usize,
+    stride: usize,
     k: &'a mut [f64],
     c: &'a mut [f64],
 }
@@ -164,8 +154,10 @@ impl Row<'_> {
     #[inline]
     pub fn add(&mut self, b: usize, dk: f64, dc: f64) {
         let t = b.wrapping_sub(self.first);
-        self.k[t] += dk;
-        self.c[t] += dc;
+        assert!(t < self.width, "column {b} outside the band");
+        let i = self.start.wrapping_add(t * self.stride);
+        self.k[i] += dk;
+        self.c[i] += dc;
     }
 }
 
@@ -174,23 +166,15 @@ crate::simd::multiversion! {
 fn reduced_factor(so: &mut SecondOrder, alpha: f64) -> Result<(), Singular> {
     so.alpha = alpha;
     let m = so.pos.len();
-    let (kl, ku) = so.s.bandwidth();
-    let (w, ld) = (kl + ku + 1, 2 * kl + ku + 1);
     let a2 = alpha * alpha;
-    // Column by column of the band storage: the fill-in rows of the LU
-    // cleared, then entry (a, b) from row a's slot t = b − a + kl.
-    for (b, col) in so.s.data.chunks_exact_mut(ld).enumerate() {
-        col[..kl].fill(0.0);
-        for (r, s) in col[kl..].iter_mut().enumerate() {
-            // Storage row kl + r holds (a, b) with a = b − ku + r.
-            let Some(a) = (b + r).checked_sub(ku).filter(|&a| a < m) else {
-                *s = 0.0;
-                continue;
-            };
-            let i = a * w + (w - 1 - r);
-            *s = -alpha * so.c[i] - so.k[i];
-        }
-        col[kl + ku] += a2;
+    // K, C and the matrix share one layout: entry by entry, the fill-in rows
+    // of the LU zero in K and C and so in it.
+    for ((s, k), c) in so.s.data.iter_mut().zip(&so.k.data).zip(&so.c.data) {
+        *s = -alpha * c - k;
+    }
+    for a in 0..m {
+        let i = so.s.index(a, a);
+        so.s.data[i] += a2;
     }
     so.s.lu_factor()
 }
@@ -200,44 +184,72 @@ crate::simd::multiversion! {
 /// [`SecondOrder::solve`] in the versions of [`crate::simd`].
 fn reduced_solve(so: &mut SecondOrder, b: &mut [f64]) {
     let (m, alpha) = (so.pos.len(), so.alpha);
-    let (kl, ku) = so.s.bandwidth();
+    let (kl, ku) = so.k.bandwidth();
     for (q, &p) in so.q[kl..kl + m].iter_mut().zip(&so.pos) {
         *q = b[p];
     }
-    for (r, &v) in so.r.iter_mut().zip(&so.vel) {
-        *r = alpha * b[v];
-    }
-    // K b_q row by row: row a's slots against b_q[a − kl ..= a + ku].
-    match kl + ku + 1 {
-        7 => rows_times::<7>(&so.k, &so.q, &mut so.r),
-        5 => rows_times::<5>(&so.k, &so.q, &mut so.r),
-        1 => rows_times::<1>(&so.k, &so.q, &mut so.r),
-        w => {
-            for (a, (r, k)) in so.r.iter_mut().zip(so.k.chunks_exact(w)).enumerate() {
-                *r += k.iter().zip(&so.q[a..a + w]).map(|(k, q)| k * q).sum::<f64>();
+    // K b_q row by row (independent sums), entries from K's band storage.
+    let r = &mut so.r[..m];
+    match (kl, ku) {
+        (3, 3) => rows_times::<3, 3, 7, 10, 55>(&so.k, &so.q, r),
+        _ => {
+            for (a, r) in r.iter_mut().enumerate() {
+                let columns = a.saturating_sub(kl)..=(a + ku).min(m - 1);
+                *r = columns.map(|c| so.k.get(a, c) * so.q[c + kl]).sum();
             }
         }
     }
-    so.s.solve(&mut so.r);
+    for (r, &v) in r.iter_mut().zip(&so.vel) {
+        *r += alpha * b[v];
+    }
+    so.s.solve(r);
     let inv = 1.0 / alpha;
-    for ((&p, &v), &dv) in so.pos.iter().zip(&so.vel).zip(&so.r) {
+    for ((&p, &v), &dv) in so.pos.iter().zip(&so.vel).zip(&*r) {
         b[p] = (b[p] + dv) * inv;
         b[v] = dv;
     }
 }
 }
 
-/// `r += K q` for `K` stored by rows of `W` slots against the padded `q`.
+/// `r = K q` for `K` of band `(KL, KU)` (width `W`, leading dimension `LD`)
+/// and `q` with `KL` zeros before and `KU` after. Row `a`'s entries lie
+/// `LD − 1` apart in the storage from `a·LD + KL + KU − KL·(LD − 1)`, `SPAN`
+/// entries in all: the rows clear of the matrix's corners read them as one
+/// fixed window, no bounds checks per entry.
 #[inline(always)]
-fn rows_times<const W: usize>(k: &[f64], q: &[f64], r: &mut [f64]) {
-    for (a, (r, k)) in r.iter_mut().zip(k.chunks_exact(W)).enumerate() {
-        let (k, q): (&[f64; W], &[f64; W]) =
-            (k.try_into().unwrap(), q[a..a + W].try_into().unwrap());
+fn rows_times<
+    const KL: usize,
+    const KU: usize,
+    const W: usize,
+    const LD: usize,
+    const SPAN: usize,
+>(
+    k: &Banded,
+    q: &[f64],
+    r: &mut [f64],
+) {
+    debug_assert!(W == KL + KU + 1 && LD == 2 * KL + KU + 1 && SPAN == (W - 1) * (LD - 1) + 1);
+    let m = r.len();
+    let edge = |a: usize| {
+        let columns = a.saturating_sub(KL)..=(a + KU).min(m - 1);
+        columns.map(|c| k.get(a, c) * q[c + KL]).sum::<f64>()
+    };
+    if m < W {
+        r.iter_mut().enumerate().for_each(|(a, r)| *r = edge(a));
+        return;
+    }
+    for a in (0..KL).chain(m - KU..m) {
+        r[a] = edge(a);
+    }
+    for a in KL..m - KU {
+        let start = a * LD + KL + KU - KL * (LD - 1);
+        let row: &[f64; SPAN] = k.data[start..start + SPAN].try_into().unwrap();
+        let q: &[f64; W] = q[a..a + W].try_into().unwrap();
         let mut sum = 0.0;
         for t in 0..W {
-            sum += k[t] * q[t];
+            sum += row[t * (LD - 1)] * q[t];
         }
-        *r += sum;
+        r[a] = sum;
     }
 }
 
