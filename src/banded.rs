@@ -126,30 +126,85 @@ impl Banded {
     pub fn lu_factor(&mut self) -> Result<(), Singular> {
         // Fixed-length inner loops for the common lower bandwidths let the
         // compiler unroll and vectorise them (5x fewer instructions at kl = 7).
-        match self.kl {
-            1 => self.factor::<1>(true),
-            2 => self.factor::<2>(true),
-            3 => self.factor::<3>(true),
-            4 => self.factor::<4>(true),
-            5 => self.factor::<5>(true),
-            6 => self.factor::<6>(true),
-            7 => self.factor::<7>(true),
-            8 => self.factor::<8>(true),
-            _ => self.factor::<1>(false),
+        match (self.kl, self.ku) {
+            (3, 3) => self.factor_3_3(),
+            (1, _) => self.factor::<1>(true, 0, 0),
+            (2, _) => self.factor::<2>(true, 0, 0),
+            (3, _) => self.factor::<3>(true, 0, 0),
+            (4, _) => self.factor::<4>(true, 0, 0),
+            (5, _) => self.factor::<5>(true, 0, 0),
+            (6, _) => self.factor::<6>(true, 0, 0),
+            (7, _) => self.factor::<7>(true, 0, 0),
+            (8, _) => self.factor::<8>(true, 0, 0),
+            _ => self.factor::<1>(false, 0, 0),
         }
     }
 
-    /// [`Self::lu_factor`] with `kl = KL` when `fixed`, any `kl` otherwise.
+    /// [`Self::lu_factor`] for `kl = ku = 3` (the reduced band of the fibre
+    /// chains): away from the last columns, column j's pivot candidates and
+    /// the `3 × 6` block it updates lie in one fixed window of the storage,
+    /// and every column updates all six columns to its right and swaps
+    /// across all seven: where the pivot rows so far do not reach (the
+    /// general code's `ju`), row j is zero there, and `x − m·0` and swapping
+    /// zeros change nothing. The same operations on the entries that matter,
+    /// in the same order: the same bits as [`Self::factor`].
     #[inline(always)]
-    fn factor<const KL: usize>(&mut self, fixed: bool) -> Result<(), Singular> {
+    fn factor_3_3(&mut self) -> Result<(), Singular> {
+        // ld = 10, kv = 6: element (i, c) at 9c + 6 + i, so (j + r, j + t)
+        // at col + 9t + r with col = 10j + 6.
+        let n = self.n;
+        let interior = n.saturating_sub(6);
+        for j in 0..interior {
+            let col = 10 * j + 6;
+            let w: &mut [f64; 58] = (&mut self.data[col..col + 58]).try_into().unwrap();
+            let (mut p, mut max) = (0, w[0].abs());
+            for r in 1..4 {
+                if w[r].abs() > max {
+                    (p, max) = (r, w[r].abs());
+                }
+            }
+            self.pivots[j] = j + p;
+            if max == 0.0 || !max.is_finite() {
+                return Err(Singular(j));
+            }
+            if p != 0 {
+                for t in 0..7 {
+                    w.swap(9 * t, 9 * t + p);
+                }
+            }
+            let inv = 1.0 / w[0];
+            self.inv_diag[j] = inv;
+            let m = [w[1] * inv, w[2] * inv, w[3] * inv];
+            w[1..4].copy_from_slice(&m);
+            for t in 1..7 {
+                let u = w[9 * t];
+                for r in 0..3 {
+                    w[9 * t + 1 + r] -= m[r] * u;
+                }
+            }
+        }
+        // The pivot rows so far reach at most column interior − 1 + 6.
+        self.factor::<3>(true, interior, (interior + 5).min(n.saturating_sub(1)))
+    }
+
+    /// [`Self::lu_factor`] with `kl = KL` when `fixed`, any `kl` otherwise,
+    /// from column `j0` on (the columns before factorised, their pivot rows
+    /// reaching column `ju` at most), then U's columns scaled for the solve.
+    #[inline(always)]
+    fn factor<const KL: usize>(
+        &mut self,
+        fixed: bool,
+        j0: usize,
+        ju: usize,
+    ) -> Result<(), Singular> {
         let (n, kl, ku, ld) = (self.n, self.kl, self.ku, self.ld);
         // Row `kv` of the storage is the diagonal: U's superdiagonals lie
         // above; element (i, c) sits at c·(ld − 1) + kv + i.
         let kv = kl + ku;
         let a = &mut self.data[..];
         // `ju`: the last column the pivot rows so far reach.
-        let mut ju = 0;
-        for j in 0..n {
+        let mut ju = ju;
+        for j in j0..n {
             let km = kl.min(n - 1 - j);
             let full = fixed && km == KL;
             let col = j * ld + kv;
