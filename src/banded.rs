@@ -9,7 +9,10 @@
 //! (Golub & Van Loan, *Matrix Computations*, 4th ed., alg. 4.3.5 with
 //! pivoting): column by column, pick the largest candidate in the column,
 //! swap rows, scale the multipliers, update the trailing `kl × (kl + ku)`
-//! block. No allocation after construction.
+//! block. No allocation after construction. The solve's updates are fused
+//! multiply-adds ([`f64::mul_add`]: correctly rounded, one rounding fewer on
+//! the chain from one row to the next; the dispatched AVX2+FMA and the
+//! baseline versions of [`crate::simd`] give the same bits).
 
 /// A square `n × n` matrix with `kl` sub- and `ku` superdiagonals, which can
 /// be factorised in place.
@@ -312,7 +315,9 @@ impl Banded {
             b[j] = cur;
             let col = j * ld + 6;
             let m: &[f64; 3] = a[col + 1..col + 4].try_into().unwrap();
-            (cur, x0, x1, x2) = (x0 - m[0] * cur, x1 - m[1] * cur, x2 - m[2] * cur, b[j + 4]);
+            let (y0, y1, y2) =
+                ((-m[0]).mul_add(cur, x0), (-m[1]).mul_add(cur, x1), (-m[2]).mul_add(cur, x2));
+            (cur, x0, x1, x2) = (y0, y1, y2, b[j + 4]);
             j += 1;
         }
         b[j..j + 4].copy_from_slice(&[cur, x0, x1, x2]);
@@ -328,12 +333,12 @@ impl Banded {
             let col = j * ld + 6;
             let u: &[f64; 6] = a[col - 6..col].try_into().unwrap();
             let y = [
-                x0 - u[0] * cur,
-                x1 - u[1] * cur,
-                x2 - u[2] * cur,
-                x3 - u[3] * cur,
-                x4 - u[4] * cur,
-                x5 - u[5] * cur,
+                (-u[0]).mul_add(cur, x0),
+                (-u[1]).mul_add(cur, x1),
+                (-u[2]).mul_add(cur, x2),
+                (-u[3]).mul_add(cur, x3),
+                (-u[4]).mul_add(cur, x4),
+                (-u[5]).mul_add(cur, x5),
             ];
             (cur, x5, x4, x3, x2, x1, x0) = (y[5], y[4], y[3], y[2], y[1], y[0], b[j - 7]);
             j -= 1;
@@ -352,7 +357,7 @@ impl Banded {
             b.swap(j, self.pivots[j]);
             let (cur, col) = (b[j], j * ld + kv);
             for (x, m) in b[j + 1..=j + km].iter_mut().zip(&self.data[col + 1..=col + km]) {
-                *x -= m * cur;
+                *x = (-m).mul_add(cur, *x);
             }
         }
     }
@@ -366,7 +371,7 @@ impl Banded {
             b[j] = bj * self.inv_diag[j];
             let lo = j.saturating_sub(kv);
             for (x, u) in b[lo..j].iter_mut().zip(&self.data[col - (j - lo)..col]) {
-                *x -= u * bj;
+                *x = (-u).mul_add(bj, *x);
             }
         }
     }
@@ -397,11 +402,11 @@ impl Banded {
                 let x: &mut [f64; KL] = (&mut rest[..KL]).try_into().unwrap();
                 let m: &[f64; KL] = a[col + 1..col + 1 + KL].try_into().unwrap();
                 for r in 0..KL {
-                    x[r] -= m[r] * cur;
+                    x[r] = (-m[r]).mul_add(cur, x[r]);
                 }
             } else {
                 for (x, m) in rest[..km].iter_mut().zip(&a[col + 1..=col + km]) {
-                    *x -= m * cur;
+                    *x = (-m).mul_add(cur, *x);
                 }
             }
             cur = rest[0];
@@ -416,13 +421,13 @@ impl Banded {
                 let x: &mut [f64; KV] = (&mut b[j - KV..j]).try_into().unwrap();
                 let u: &[f64; KV] = a[col - KV..col].try_into().unwrap();
                 for r in 0..KV {
-                    x[r] -= u[r] * bj;
+                    x[r] = (-u[r]).mul_add(bj, x[r]);
                 }
                 cur = x[KV - 1];
             } else {
                 let lo = j.saturating_sub(kv);
                 for (x, u) in b[lo..j].iter_mut().zip(&a[col - (j - lo)..col]) {
-                    *x -= u * bj;
+                    *x = (-u).mul_add(bj, *x);
                 }
                 cur = if j > 0 { b[j - 1] } else { 0.0 };
             }

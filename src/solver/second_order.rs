@@ -195,12 +195,12 @@ fn reduced_solve(so: &mut SecondOrder, b: &mut [f64]) {
         _ => {
             for (a, r) in r.iter_mut().enumerate() {
                 let columns = a.saturating_sub(kl)..=(a + ku).min(m - 1);
-                *r = columns.map(|c| so.k.get(a, c) * so.q[c + kl]).sum();
+                *r = columns.fold(0.0, |sum, c| so.k.get(a, c).mul_add(so.q[c + kl], sum));
             }
         }
     }
     for (r, &v) in r.iter_mut().zip(&so.vel) {
-        *r += alpha * b[v];
+        *r = alpha.mul_add(b[v], *r);
     }
     so.s.solve(r);
     let inv = 1.0 / alpha;
@@ -230,10 +230,12 @@ fn rows_times<
 ) {
     debug_assert!(W == KL + KU + 1 && LD == 2 * KL + KU + 1 && SPAN == (W - 1) * (LD - 1) + 1);
     let m = r.len();
-    let edge = |a: usize| {
+    #[inline(always)]
+    fn edge<const KL: usize, const KU: usize>(k: &Banded, q: &[f64], m: usize, a: usize) -> f64 {
         let columns = a.saturating_sub(KL)..=(a + KU).min(m - 1);
-        columns.map(|c| k.get(a, c) * q[c + KL]).sum::<f64>()
-    };
+        columns.fold(0.0, |sum, c| k.data[k.index(a, c)].mul_add(q[c + KL], sum))
+    }
+    let edge = |a| edge::<KL, KU>(k, q, m, a);
     if m < W {
         r.iter_mut().enumerate().for_each(|(a, r)| *r = edge(a));
         return;
@@ -247,7 +249,7 @@ fn rows_times<
         let q: &[f64; W] = q[a..a + W].try_into().unwrap();
         let mut sum = 0.0;
         for t in 0..W {
-            sum += row[t * (LD - 1)] * q[t];
+            sum = row[t * (LD - 1)].mul_add(q[t], sum);
         }
         r[a] = sum;
     }
