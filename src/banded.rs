@@ -161,9 +161,9 @@ impl Banded {
             let col = 10 * j + 6;
             let w: &mut [f64; 58] = (&mut self.data[col..col + 58]).try_into().unwrap();
             let (mut p, mut max) = (0, w[0].abs());
-            for r in 1..4 {
-                if w[r].abs() > max {
-                    (p, max) = (r, w[r].abs());
+            for (r, v) in w[..4].iter().enumerate().skip(1) {
+                if v.abs() > max {
+                    (p, max) = (r, v.abs());
                 }
             }
             self.pivots[j] = j + p;
