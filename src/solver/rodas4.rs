@@ -32,10 +32,13 @@
 //! accepted steps: RODAS is not a W-method, its order needs the exact `J`.
 //!
 //! A second-order system that names its position/velocity pairs
-//! ([`OdeSystem::velocity_of`]) gets its stage matrices reduced to the
-//! velocities ([`SecondOrder`]): for the fibre chains half the dimension and
-//! a (3, 3) band ([`OdeSystem::reduced_bandwidth`]) instead of a (7, 12) one
-//! (the cost of both: `benches/nalgebra_lu/measured.md`).
+//! ([`OdeSystem::velocity_of`]) and their band ([`OdeSystem::reduced_bandwidth`])
+//! gets its stage matrices reduced to the velocities ([`SecondOrder`]): for
+//! the fibre chains half the dimension and a (3, 3) band instead of a (7, 12)
+//! one (the cost of both: `benches/nalgebra_lu/measured.md`). Its Jacobian is
+//! then the accelerations' `K = ∂v̇/∂q`, `C = ∂v̇/∂v` from
+//! [`OdeSystem::accelerations`] (else gathered from the full one): the full
+//! `J` is never formed.
 
 use super::second_order::SecondOrder;
 use super::stepping::{Method, Stepper, FAC_MIN, SAFETY};
