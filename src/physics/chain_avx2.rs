@@ -60,19 +60,24 @@ pub(super) unsafe fn derivatives(
         let (rest, k, b) = (_mm256_set1_pd(law.rest), _mm256_set1_pd(law.k), _mm256_set1_pd(law.b));
         let (zero, one) = (_mm256_setzero_pd(), _mm256_set1_pd(1.0));
         let clamp = if law.clamp { _mm256_castsi256_pd(_mm256_set1_epi64x(-1)) } else { zero };
-        let node = |k: usize| _mm256_loadu_pd(nodes.as_ptr().add(4 * k));
-        let mut from = node(0);
+        // Halves [x, y] (h = 0) and [ẋ, ẏ] (h = 2) of node k.
+        let half = |k: usize, h: usize| _mm_loadu_pd(nodes.as_ptr().add(4 * k + h));
+        // Lanes [a_s, .., a_s+3] and [a_s+1, .., a_s+4] of the nodes s..=s + 4
+        // for both components of half h, and their differences: two 128-bit
+        // inserts and two unpacks a pair, no lane-crossing shuffle (which
+        // costs three times as much on some CPUs).
+        let differences = |s: usize, h: usize| {
+            let pair = |i: usize, j: usize| {
+                _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(half(i, h)), half(j, h))
+            };
+            let (even, odd, next) = (pair(s, s + 2), pair(s + 1, s + 3), pair(s + 2, s + 4));
+            let (x0, y0) = (_mm256_unpacklo_pd(even, odd), _mm256_unpackhi_pd(even, odd));
+            let (x1, y1) = (_mm256_unpacklo_pd(odd, next), _mm256_unpackhi_pd(odd, next));
+            (_mm256_sub_pd(x1, x0), _mm256_sub_pd(y1, y0))
+        };
         for group in 0..padded / 4 {
             let s = 4 * group;
-            let to = [node(s + 1), node(s + 2), node(s + 3), node(s + 4)];
-            let delta = [
-                _mm256_sub_pd(to[0], from),
-                _mm256_sub_pd(to[1], to[0]),
-                _mm256_sub_pd(to[2], to[1]),
-                _mm256_sub_pd(to[3], to[2]),
-            ];
-            from = to[3];
-            let [rx, ry, rvx, rvy] = transpose(delta);
+            let ((rx, ry), (rvx, rvy)) = (differences(s, 0), differences(s, 2));
             let length =
                 _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(rx, rx), _mm256_mul_pd(ry, ry)));
             let inv = _mm256_div_pd(one, length);
@@ -114,13 +119,19 @@ pub(super) unsafe fn derivatives(
                 );
                 // [ẍ, ÿ] of masses 0 and 2 (lo), of 1 and 3 (hi).
                 let (lo, hi) = (_mm256_unpacklo_pd(ax, ay), _mm256_unpackhi_pd(ax, ay));
-                let node = |j: usize| _mm256_loadu_pd(nodes.as_ptr().add(4 * (k + j)));
                 let o = out.as_mut_ptr().add(4 * i);
-                // [ẋ, ẏ] is the upper half of a node vector.
-                _mm256_storeu_pd(o, _mm256_permute2f128_pd::<0x21>(node(0), lo));
-                _mm256_storeu_pd(o.add(4), _mm256_permute2f128_pd::<0x21>(node(1), hi));
-                _mm256_storeu_pd(o.add(8), _mm256_permute2f128_pd::<0x31>(node(2), lo));
-                _mm256_storeu_pd(o.add(12), _mm256_permute2f128_pd::<0x31>(node(3), hi));
+                // [ẋ, ẏ] of a mass as the upper half of its node, [ẍ, ÿ]
+                // after it: 128-bit stores, no lane-crossing shuffle.
+                let accelerations = [
+                    _mm256_castpd256_pd128(lo),
+                    _mm256_castpd256_pd128(hi),
+                    _mm256_extractf128_pd::<1>(lo),
+                    _mm256_extractf128_pd::<1>(hi),
+                ];
+                for (j, a) in accelerations.into_iter().enumerate() {
+                    _mm_storeu_pd(o.add(4 * j), _mm_loadu_pd(nodes.as_ptr().add(4 * (k + j) + 2)));
+                    _mm_storeu_pd(o.add(4 * j + 2), a);
+                }
             }
         }
         if whole < n {
@@ -153,27 +164,5 @@ unsafe fn copy_masses(state: &[f64], nodes: &mut [f64], n: usize) {
             _mm256_storeu_pd(to.as_mut_ptr().add(4 + i), _mm256_loadu_pd(one));
             _mm256_storeu_pd(to.as_mut_ptr().add(4 * n + 8 + i), _mm256_loadu_pd(two));
         }
-    }
-}
-
-/// The 4×4 transpose: lane `j` of result `i` is lane `i` of `rows[j]`.
-///
-/// # Safety
-/// The CPU must support AVX2 and FMA.
-#[inline]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn transpose(rows: [__m256d; 4]) -> [__m256d; 4] {
-    // SAFETY: register operations only, on a CPU with AVX2. (Rust 1.87 made
-    // them safe where the feature is enabled; the block is for older ones.)
-    #[allow(unused_unsafe)]
-    unsafe {
-        let (t0, t1) = (_mm256_unpacklo_pd(rows[0], rows[1]), _mm256_unpackhi_pd(rows[0], rows[1]));
-        let (t2, t3) = (_mm256_unpacklo_pd(rows[2], rows[3]), _mm256_unpackhi_pd(rows[2], rows[3]));
-        [
-            _mm256_permute2f128_pd::<0x20>(t0, t2),
-            _mm256_permute2f128_pd::<0x20>(t1, t3),
-            _mm256_permute2f128_pd::<0x31>(t0, t2),
-            _mm256_permute2f128_pd::<0x31>(t1, t3),
-        ]
     }
 }
