@@ -51,6 +51,7 @@ pub(super) unsafe fn derivatives(
     let nodes = &buf.nodes[..4 * len];
     let (on, px, py) = (&buf.on[..padded], &mut buf.px[..padded], &mut buf.py[..padded]);
     let elongation = &mut buf.elongation[..padded];
+    let lanes = &mut buf.lanes[..6 * padded];
 
     let law = model.segment;
     // SAFETY: the loads read nodes 4i..=4i+4 of the `len = padded + 1`
@@ -75,12 +76,29 @@ pub(super) unsafe fn derivatives(
             let (x1, y1) = (_mm256_unpacklo_pd(odd, next), _mm256_unpackhi_pd(odd, next));
             (_mm256_sub_pd(x1, x0), _mm256_sub_pd(y1, y0))
         };
+        // Two passes over the groups. The first takes each segment's
+        // differences and its length and inverse length (the square root
+        // and the division, on the one divider), the second the rest of eq.
+        // 2. In one pass, the operations waiting for a group's division
+        // fill the scheduler and the next group's square root starts only
+        // when they have gone, so the divider idles; apart, the divider
+        // runs back to back and the second pass finds its inputs ready.
+        let lanes = lanes.as_mut_ptr();
+        let lane = |array: usize, s: usize| lanes.add(array * padded + s);
         for group in 0..padded / 4 {
             let s = 4 * group;
             let ((rx, ry), (rvx, rvy)) = (differences(s, 0), differences(s, 2));
             let length =
                 _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(rx, rx), _mm256_mul_pd(ry, ry)));
             let inv = _mm256_div_pd(one, length);
+            for (array, v) in [rx, ry, rvx, rvy, length, inv].into_iter().enumerate() {
+                _mm256_storeu_pd(lane(array, s), v);
+            }
+        }
+        for group in 0..padded / 4 {
+            let s = 4 * group;
+            let [rx, ry, rvx, rvy, length, inv] =
+                [0, 1, 2, 3, 4, 5].map(|a| _mm256_loadu_pd(lane(a, s)));
             let (ux, uy) = (_mm256_mul_pd(rx, inv), _mm256_mul_pd(ry, inv));
             let rate = _mm256_add_pd(_mm256_mul_pd(ux, rvx), _mm256_mul_pd(uy, rvy));
             let stretch = _mm256_sub_pd(length, rest);
