@@ -24,7 +24,7 @@
 //! a vector lane as in a scalar register, so the result does not depend on
 //! the vector width the CPU offers ([`crate::simd`]).
 
-use super::excitation::Excitation;
+use super::excitation::{Excitation, PhaseCache};
 use super::fibre::FibreLaw;
 use super::model::Model;
 use super::pendulum::{attachment_at, gravity_moment, moment};
@@ -53,6 +53,8 @@ pub struct ChainBuffers {
     /// of [`Self::len`] − 1 in a row: [`super::chain_avx2`]'s between its
     /// two passes.
     pub(super) lanes: Vec<f64>,
+    /// The excitation's phase `θ_k` of the last evaluation, with its sine and cosine.
+    pub(super) phase: PhaseCache,
 }
 
 impl ChainBuffers {
@@ -63,7 +65,8 @@ impl ChainBuffers {
         let (x, y, vx, vy, on) = (array(), array(), array(), array(), array());
         let (px, py, elongation) = (array(), array(), array());
         let (nodes, lanes) = (vec![0.0; 4 * Self::len(n)], vec![0.0; 6 * (Self::len(n) - 1)]);
-        let mut buf = Self { n, x, y, vx, vy, on, px, py, elongation, nodes, lanes };
+        let phase = PhaseCache::default();
+        let mut buf = Self { n, x, y, vx, vy, on, px, py, elongation, nodes, lanes, phase };
         buf.set_branches(taut);
         buf
     }
@@ -146,7 +149,8 @@ fn chain_derivatives(
     // Nodes: the anchors and D, and the masses, read as two strided runs.
     let sin_phi = sin_cos(phi);
     let (d, d_rate) = attachment_at(model.p.d, sin_phi, omega);
-    let [(b, b_rate), (anchor_c, c_rate)] = model.anchors(exc, t);
+    let [(b, b_rate), (anchor_c, c_rate)] =
+        model.anchor_nodes(&exc.anchors_cached(t, &mut c.phase));
     for (k, (p, v)) in [(0, (b, b_rate)), (n + 1, (d, d_rate)), (2 * n + 2, (anchor_c, c_rate))] {
         (c.x[k], c.y[k], c.vx[k], c.vy[k]) = (p[0], p[1], v[0], v[1]);
     }
