@@ -43,6 +43,8 @@ pub struct ChainBuffers {
     vx: Vec<f64>,
     vy: Vec<f64>,
     pub(super) on: Vec<f64>,
+    /// `on` as lane masks (all bits set where taut), for [`super::chain_avx2`].
+    pub(super) taut: Vec<f64>,
     pub(super) px: Vec<f64>,
     pub(super) py: Vec<f64>,
     pub(super) elongation: Vec<f64>,
@@ -62,11 +64,12 @@ impl ChainBuffers {
     /// [`Model::switches`] (each fibre from D outwards).
     pub fn new(n: usize, taut: &[bool]) -> Self {
         let array = || vec![0.0; Self::len(n)];
-        let (x, y, vx, vy, on) = (array(), array(), array(), array(), array());
+        let (x, y, vx, vy, on, taut_mask) = (array(), array(), array(), array(), array(), array());
         let (px, py, elongation) = (array(), array(), array());
         let (nodes, lanes) = (vec![0.0; 4 * Self::len(n)], vec![0.0; 6 * (Self::len(n) - 1)]);
         let phase = PhaseCache::default();
-        let mut buf = Self { n, x, y, vx, vy, on, px, py, elongation, nodes, lanes, phase };
+        let mut buf =
+            Self { n, x, y, vx, vy, on, taut: taut_mask, px, py, elongation, nodes, lanes, phase };
         buf.set_branches(taut);
         buf
     }
@@ -78,6 +81,9 @@ impl ChainBuffers {
         // Chain segment s is segment n − s of fibre 1 (s <= n), else segment s − n − 1 of fibre 2.
         for (s, on) in self.on[..2 * n + 2].iter_mut().enumerate() {
             *on = if taut[if s <= n { n - s } else { s }] { 1.0 } else { 0.0 };
+        }
+        for (mask, on) in self.taut.iter_mut().zip(&self.on) {
+            *mask = f64::from_bits(if *on != 0.0 { u64::MAX } else { 0 });
         }
     }
 

@@ -49,7 +49,7 @@ pub(super) unsafe fn derivatives(
     unsafe { copy_masses(state, nodes, n) };
     nodes[8 * n + 8..8 * n + 12].copy_from_slice(&[c[0], c[1], c_rate[0], c_rate[1]]);
     let nodes = &buf.nodes[..4 * len];
-    let (on, px, py) = (&buf.on[..padded], &mut buf.px[..padded], &mut buf.py[..padded]);
+    let (taut, px, py) = (&buf.taut[..padded], &mut buf.px[..padded], &mut buf.py[..padded]);
     let elongation = &mut buf.elongation[..padded];
     let lanes = &mut buf.lanes[..6 * padded];
 
@@ -60,7 +60,6 @@ pub(super) unsafe fn derivatives(
     unsafe {
         let (rest, k, b) = (_mm256_set1_pd(law.rest), _mm256_set1_pd(law.k), _mm256_set1_pd(law.b));
         let (zero, one) = (_mm256_setzero_pd(), _mm256_set1_pd(1.0));
-        let clamp = if law.clamp { _mm256_castsi256_pd(_mm256_set1_epi64x(-1)) } else { zero };
         // Halves [x, y] (h = 0) and [ẋ, ẏ] (h = 2) of node k.
         let half = |k: usize, h: usize| _mm_loadu_pd(nodes.as_ptr().add(4 * k + h));
         // Lanes [a_s, .., a_s+3] and [a_s+1, .., a_s+4] of the nodes s..=s + 4
@@ -95,20 +94,33 @@ pub(super) unsafe fn derivatives(
                 _mm256_storeu_pd(lane(array, s), v);
             }
         }
-        for group in 0..padded / 4 {
-            let s = 4 * group;
-            let [rx, ry, rvx, rvy, length, inv] =
-                [0, 1, 2, 3, 4, 5].map(|a| _mm256_loadu_pd(lane(a, s)));
-            let (ux, uy) = (_mm256_mul_pd(rx, inv), _mm256_mul_pd(ry, inv));
-            let rate = _mm256_add_pd(_mm256_mul_pd(ux, rvx), _mm256_mul_pd(uy, rvy));
-            let stretch = _mm256_sub_pd(length, rest);
-            _mm256_storeu_pd(elongation.as_mut_ptr().add(s), stretch);
-            let force = _mm256_add_pd(_mm256_mul_pd(stretch, k), _mm256_mul_pd(rate, b));
-            let taut = _mm256_cmp_pd::<_CMP_NEQ_OQ>(_mm256_loadu_pd(on.as_ptr().add(s)), zero);
-            let cut = _mm256_and_pd(clamp, _mm256_cmp_pd::<_CMP_LE_OQ>(force, zero));
-            let tension = _mm256_and_pd(_mm256_andnot_pd(cut, taut), force);
-            _mm256_storeu_pd(px.as_mut_ptr().add(s), _mm256_mul_pd(tension, ux));
-            _mm256_storeu_pd(py.as_mut_ptr().add(s), _mm256_mul_pd(tension, uy));
+        // The second pass, for clamped or unclamped forces (a compile-time
+        // choice: without the clamp, `cut` is all zeros and drops out).
+        let mut rest_of_law = |clamped: bool| {
+            for group in 0..padded / 4 {
+                let s = 4 * group;
+                let [rx, ry, rvx, rvy, length, inv] =
+                    [0, 1, 2, 3, 4, 5].map(|a| _mm256_loadu_pd(lane(a, s)));
+                let (ux, uy) = (_mm256_mul_pd(rx, inv), _mm256_mul_pd(ry, inv));
+                let rate = _mm256_add_pd(_mm256_mul_pd(ux, rvx), _mm256_mul_pd(uy, rvy));
+                let stretch = _mm256_sub_pd(length, rest);
+                _mm256_storeu_pd(elongation.as_mut_ptr().add(s), stretch);
+                let force = _mm256_add_pd(_mm256_mul_pd(stretch, k), _mm256_mul_pd(rate, b));
+                // The branches as masks (ChainBuffers::set_branches).
+                let mut carried = _mm256_loadu_pd(taut.as_ptr().add(s));
+                if clamped {
+                    let cut = _mm256_cmp_pd::<_CMP_LE_OQ>(force, zero);
+                    carried = _mm256_andnot_pd(cut, carried);
+                }
+                let tension = _mm256_and_pd(carried, force);
+                _mm256_storeu_pd(px.as_mut_ptr().add(s), _mm256_mul_pd(tension, ux));
+                _mm256_storeu_pd(py.as_mut_ptr().add(s), _mm256_mul_pd(tension, uy));
+            }
+        };
+        if law.clamp {
+            rest_of_law(true);
+        } else {
+            rest_of_law(false);
         }
     }
 
