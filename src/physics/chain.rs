@@ -24,7 +24,7 @@
 //! a vector lane as in a scalar register, so the result does not depend on
 //! the vector width the CPU offers ([`crate::simd`]).
 
-use super::excitation::{AngleCache, Excitation};
+use super::excitation::{Excitation, PhaseCache};
 use super::fibre::FibreLaw;
 use super::model::Model;
 use super::pendulum::{attachment_at, gravity_moment, moment};
@@ -55,10 +55,8 @@ pub struct ChainBuffers {
     /// of [`Self::len`] − 1 in a row: [`super::chain_avx2`]'s between its
     /// two passes.
     pub(super) lanes: Vec<f64>,
-    /// The `θ_k` of the excitation's phase and of φ in the last evaluation,
-    /// with their sines and cosines.
-    pub(super) phase: AngleCache,
-    pub(super) phi: AngleCache,
+    /// The excitation's phase `θ_k` of the last evaluation, with its sine and cosine.
+    pub(super) phase: PhaseCache,
 }
 
 impl ChainBuffers {
@@ -69,23 +67,9 @@ impl ChainBuffers {
         let (x, y, vx, vy, on, taut_mask) = (array(), array(), array(), array(), array(), array());
         let (px, py, elongation) = (array(), array(), array());
         let (nodes, lanes) = (vec![0.0; 4 * Self::len(n)], vec![0.0; 6 * (Self::len(n) - 1)]);
-        let (phase, phi) = (AngleCache::default(), AngleCache::default());
-        let mut buf = Self {
-            n,
-            x,
-            y,
-            vx,
-            vy,
-            on,
-            taut: taut_mask,
-            px,
-            py,
-            elongation,
-            nodes,
-            lanes,
-            phase,
-            phi,
-        };
+        let phase = PhaseCache::default();
+        let mut buf =
+            Self { n, x, y, vx, vy, on, taut: taut_mask, px, py, elongation, nodes, lanes, phase };
         buf.set_branches(taut);
         buf
     }
@@ -169,7 +153,7 @@ fn chain_derivatives(
     let c = buf;
 
     // Nodes: the anchors and D, and the masses, read as two strided runs.
-    let sin_phi = c.phi.sin_cos(phi);
+    let sin_phi = sin_cos(phi);
     let (d, d_rate) = attachment_at(model.p.d, sin_phi, omega);
     let [(b, b_rate), (anchor_c, c_rate)] =
         model.anchor_nodes(&exc.anchors_cached(t, &mut c.phase));
@@ -203,8 +187,7 @@ fn chain_derivatives(
 }
 
 /// `[φ̇, ω̇]` from the pulls of the two segments at D (eq. 1 with the moments
-/// of [`super::pendulum`]), with `sin φ` of the kernel's
-/// [`super::excitation::angle_sin_cos`].
+/// of [`super::pendulum`]), with `sin φ` of the kernel's [`sin_cos`].
 #[inline(always)]
 pub(super) fn pendulum(
     model: &Model,
@@ -249,11 +232,10 @@ fn segment_pulls(law: &FibreLaw, segments: usize, c: &mut ChainBuffers) {
     }
 }
 
-/// `(sin x, cos x)` in full, for [`super::excitation::angle_sin_cos`], from
-/// which every f64 evaluation of the model takes the sines and cosines of
-/// its two angles, φ and ωt ([`super::scalar::Scalar`] for `f64`), so that
-/// the chain kernel, the switching functions and the per-fibre walks see
-/// the same bits.
+/// `(sin x, cos x)` for the model's two angles, φ and ωt: every f64
+/// evaluation of the model takes its sines and cosines from here
+/// ([`super::scalar::Scalar`] for `f64`), so that the chain kernel, the
+/// switching functions and the per-fibre walks see the same bits.
 ///
 /// Deterministic arithmetic (no fused multiply-add, no table, no libm), so
 /// the result is the same on every CPU and instruction set, which a libm's
@@ -411,8 +393,7 @@ mod tests {
         m.derivatives(&exc, 0.1, &y, &taut, &mut dy);
         let (d, anchors) = m.ends(&exc, 0.1, &y);
         let n = m.layout.n;
-        let sin_phi = crate::physics::scalar::Scalar::sin_cos(y[m.layout.pendulum()]).0;
-        let mut torque = gravity_moment(p.m, p.g, p.l, sin_phi);
+        let mut torque = gravity_moment(p.m, p.g, p.l, sin_cos(y[m.layout.pendulum()]).0);
         for (f, &anchor) in anchors.iter().enumerate() {
             let node = |j| m.node(f, j, &y, d, anchor);
             let pull = |j: usize| {

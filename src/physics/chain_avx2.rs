@@ -14,7 +14,7 @@
 
 use std::arch::x86_64::*;
 
-use super::chain::{pendulum, ChainBuffers};
+use super::chain::{pendulum, sin_cos, ChainBuffers};
 use super::excitation::Excitation;
 use super::model::Model;
 use super::pendulum::attachment_at;
@@ -39,7 +39,7 @@ pub(super) unsafe fn derivatives(
     let (phi, omega) = (state[pend], state[pend + 1]);
 
     // Nodes in chain order, each [x, y, ẋ, ẏ]: B, fibre 1's masses, D, fibre 2's, C.
-    let sin_phi = buf.phi.sin_cos(phi);
+    let sin_phi = sin_cos(phi);
     let (d, d_rate) = attachment_at(model.p.d, sin_phi, omega);
     let [(b, b_rate), (c, c_rate)] = model.anchor_nodes(&exc.anchors_cached(t, &mut buf.phase));
     let nodes = &mut buf.nodes[..4 * len];
