@@ -24,7 +24,7 @@
 //! a vector lane as in a scalar register, so the result does not depend on
 //! the vector width the CPU offers ([`crate::simd`]).
 
-use super::excitation::{Excitation, PhaseCache};
+use super::excitation::Excitation;
 use super::fibre::FibreLaw;
 use super::model::Model;
 use super::pendulum::{attachment_at, gravity_moment, moment};
@@ -55,8 +55,6 @@ pub struct ChainBuffers {
     /// of [`Self::len`] − 1 in a row: [`super::chain_avx2`]'s between its
     /// two passes.
     pub(super) lanes: Vec<f64>,
-    /// The excitation's phase `θ_k` of the last evaluation, with its sine and cosine.
-    pub(super) phase: PhaseCache,
 }
 
 impl ChainBuffers {
@@ -67,9 +65,8 @@ impl ChainBuffers {
         let (x, y, vx, vy, on, taut_mask) = (array(), array(), array(), array(), array(), array());
         let (px, py, elongation) = (array(), array(), array());
         let (nodes, lanes) = (vec![0.0; 4 * Self::len(n)], vec![0.0; 6 * (Self::len(n) - 1)]);
-        let phase = PhaseCache::default();
         let mut buf =
-            Self { n, x, y, vx, vy, on, taut: taut_mask, px, py, elongation, nodes, lanes, phase };
+            Self { n, x, y, vx, vy, on, taut: taut_mask, px, py, elongation, nodes, lanes };
         buf.set_branches(taut);
         buf
     }
@@ -155,8 +152,7 @@ fn chain_derivatives(
     // Nodes: the anchors and D, and the masses, read as two strided runs.
     let sin_phi = sin_cos(phi);
     let (d, d_rate) = attachment_at(model.p.d, sin_phi, omega);
-    let [(b, b_rate), (anchor_c, c_rate)] =
-        model.anchor_nodes(&exc.anchors_cached(t, &mut c.phase));
+    let [(b, b_rate), (anchor_c, c_rate)] = model.anchors(exc, t);
     for (k, (p, v)) in [(0, (b, b_rate)), (n + 1, (d, d_rate)), (2 * n + 2, (anchor_c, c_rate))] {
         (c.x[k], c.y[k], c.vx[k], c.vy[k]) = (p[0], p[1], v[0], v[1]);
     }

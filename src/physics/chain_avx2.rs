@@ -41,7 +41,7 @@ pub(super) unsafe fn derivatives(
     // Nodes in chain order, each [x, y, ẋ, ẏ]: B, fibre 1's masses, D, fibre 2's, C.
     let sin_phi = sin_cos(phi);
     let (d, d_rate) = attachment_at(model.p.d, sin_phi, omega);
-    let [(b, b_rate), (c, c_rate)] = model.anchor_nodes(&exc.anchors_cached(t, &mut buf.phase));
+    let [(b, b_rate), (c, c_rate)] = model.anchors(exc, t);
     let nodes = &mut buf.nodes[..4 * len];
     nodes[..4].copy_from_slice(&[b[0], b[1], b_rate[0], b_rate[1]]);
     nodes[4 * n + 4..4 * n + 8].copy_from_slice(&[d[0], d[1], d_rate[0], d_rate[1]]);

@@ -46,9 +46,6 @@ pub trait Scalar:
     fn value(self) -> f64;
     fn sqrt(self) -> Self;
     fn sin_cos(self) -> (Self, Self);
-    /// `sin_cos` of the excitation's phase `ωt`: for `f64`
-    /// [`super::excitation::phase_sin_cos`], on duals `sin_cos`.
-    fn phase_sin_cos(self) -> (Self, Self);
     /// Zero, derivative included: a shortcut taken on it must not drop a
     /// derivative.
     fn is_zero(self) -> bool;
@@ -70,10 +67,6 @@ impl Scalar for f64 {
     #[inline]
     fn sin_cos(self) -> (Self, Self) {
         super::chain::sin_cos(self)
-    }
-    #[inline]
-    fn phase_sin_cos(self) -> (Self, Self) {
-        super::excitation::phase_sin_cos(self)
     }
     #[inline]
     fn is_zero(self) -> bool {
@@ -108,9 +101,6 @@ impl Scalar for Dual {
     fn sin_cos(self) -> (Self, Self) {
         let (s, c) = self.value.sin_cos();
         (Self::new(s, c * self.deriv), Self::new(c, -s * self.deriv))
-    }
-    fn phase_sin_cos(self) -> (Self, Self) {
-        self.sin_cos()
     }
     fn is_zero(self) -> bool {
         self.value == 0.0 && self.deriv == 0.0
