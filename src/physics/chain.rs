@@ -51,9 +51,9 @@ pub struct ChainBuffers {
     /// The nodes as `[x, y, ẋ, ẏ]` in a row, [`Self::len`] of them: the
     /// layout of the state vector, for [`super::chain_avx2`].
     pub(super) nodes: Vec<f64>,
-    /// Per segment `Δx, Δy, Δẋ, Δẏ`, the length and its inverse, six arrays
-    /// of [`Self::len`] − 1 in a row: [`super::chain_avx2`]'s between its
-    /// two passes.
+    /// Per segment the unit vector `u_x, u_y` and `Δẋ, Δẏ`, four arrays of
+    /// [`Self::len`] − 1 in a row: [`super::chain_avx2`]'s between its two
+    /// passes (the elongations go to `elongation`).
     pub(super) lanes: Vec<f64>,
 }
 
@@ -64,7 +64,7 @@ impl ChainBuffers {
         let array = || vec![0.0; Self::len(n)];
         let (x, y, vx, vy, on, taut_mask) = (array(), array(), array(), array(), array(), array());
         let (px, py, elongation) = (array(), array(), array());
-        let (nodes, lanes) = (vec![0.0; 4 * Self::len(n)], vec![0.0; 6 * (Self::len(n) - 1)]);
+        let (nodes, lanes) = (vec![0.0; 4 * Self::len(n)], vec![0.0; 4 * (Self::len(n) - 1)]);
         let mut buf =
             Self { n, x, y, vx, vy, on, taut: taut_mask, px, py, elongation, nodes, lanes };
         buf.set_branches(taut);

@@ -51,32 +51,31 @@ pub(super) unsafe fn derivatives(
     let nodes = &buf.nodes[..4 * len];
     let (taut, px, py) = (&buf.taut[..padded], &mut buf.px[..padded], &mut buf.py[..padded]);
     let elongation = &mut buf.elongation[..padded];
-    let lanes = &mut buf.lanes[..6 * padded];
+    let lanes = &mut buf.lanes[..4 * padded];
 
     let law = model.segment;
     // SAFETY: the loads read nodes 4i..=4i+4 of the `len = padded + 1`
-    // nodes and lanes 4i..4i+4 of `on`; the stores write lanes 4i..4i+4 of
-    // `px`, `py` and `elongation`, all `padded` long, for 4i < padded.
+    // nodes and lanes 4i..4i+4 of `taut`; the stores and loads of lanes
+    // 4i..4i+4 of `px`, `py`, `elongation` and the four arrays of `lanes`
+    // stay in their `padded` lanes, for 4i < padded.
     unsafe {
         let (rest, k, b) = (_mm256_set1_pd(law.rest), _mm256_set1_pd(law.k), _mm256_set1_pd(law.b));
         let (zero, one) = (_mm256_setzero_pd(), _mm256_set1_pd(1.0));
-        // Halves [x, y] (h = 0) and [ẋ, ẏ] (h = 2) of node k.
-        let half = |k: usize, h: usize| _mm_loadu_pd(nodes.as_ptr().add(4 * k + h));
-        // Lanes [a_s, .., a_s+3] and [a_s+1, .., a_s+4] of the nodes s..=s + 4
-        // for both components of half h, and their differences: two 128-bit
-        // inserts and two unpacks a pair, no lane-crossing shuffle (which
-        // costs three times as much on some CPUs).
-        let differences = |s: usize, h: usize| {
-            let pair = |i: usize, j: usize| {
-                _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(half(i, h)), half(j, h))
-            };
-            let (even, odd, next) = (pair(s, s + 2), pair(s + 1, s + 3), pair(s + 2, s + 4));
-            let (x0, y0) = (_mm256_unpacklo_pd(even, odd), _mm256_unpackhi_pd(even, odd));
-            let (x1, y1) = (_mm256_unpacklo_pd(odd, next), _mm256_unpackhi_pd(odd, next));
-            (_mm256_sub_pd(x1, x0), _mm256_sub_pd(y1, y0))
+        let node = |k: usize| _mm256_loadu_pd(nodes.as_ptr().add(4 * k));
+        // [Δx], [Δy], [Δẋ], [Δẏ] of the segments s..s + 4: four vector
+        // differences of nodes, transposed into lanes.
+        let differences = |s: usize| {
+            let from = node(s);
+            let to = [node(s + 1), node(s + 2), node(s + 3), node(s + 4)];
+            transpose([
+                _mm256_sub_pd(to[0], from),
+                _mm256_sub_pd(to[1], to[0]),
+                _mm256_sub_pd(to[2], to[1]),
+                _mm256_sub_pd(to[3], to[2]),
+            ])
         };
         // Two passes over the groups. The first takes each segment's
-        // differences and its length and inverse length (the square root
+        // differences, length, elongation and unit vector (the square root
         // and the division, on the one divider), the second the rest of eq.
         // 2. In one pass, the operations waiting for a group's division
         // fill the scheduler and the next group's square root starts only
@@ -86,25 +85,24 @@ pub(super) unsafe fn derivatives(
         let lane = |array: usize, s: usize| lanes.add(array * padded + s);
         for group in 0..padded / 4 {
             let s = 4 * group;
-            let ((rx, ry), (rvx, rvy)) = (differences(s, 0), differences(s, 2));
+            let [rx, ry, rvx, rvy] = differences(s);
             let length =
                 _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(rx, rx), _mm256_mul_pd(ry, ry)));
             let inv = _mm256_div_pd(one, length);
-            for (array, v) in [rx, ry, rvx, rvy, length, inv].into_iter().enumerate() {
+            let (ux, uy) = (_mm256_mul_pd(rx, inv), _mm256_mul_pd(ry, inv));
+            for (array, v) in [ux, uy, rvx, rvy].into_iter().enumerate() {
                 _mm256_storeu_pd(lane(array, s), v);
             }
+            _mm256_storeu_pd(elongation.as_mut_ptr().add(s), _mm256_sub_pd(length, rest));
         }
         // The second pass, for clamped or unclamped forces (a compile-time
         // choice: without the clamp, `cut` is all zeros and drops out).
         let mut rest_of_law = |clamped: bool| {
             for group in 0..padded / 4 {
                 let s = 4 * group;
-                let [rx, ry, rvx, rvy, length, inv] =
-                    [0, 1, 2, 3, 4, 5].map(|a| _mm256_loadu_pd(lane(a, s)));
-                let (ux, uy) = (_mm256_mul_pd(rx, inv), _mm256_mul_pd(ry, inv));
+                let [ux, uy, rvx, rvy] = [0, 1, 2, 3].map(|a| _mm256_loadu_pd(lane(a, s)));
                 let rate = _mm256_add_pd(_mm256_mul_pd(ux, rvx), _mm256_mul_pd(uy, rvy));
-                let stretch = _mm256_sub_pd(length, rest);
-                _mm256_storeu_pd(elongation.as_mut_ptr().add(s), stretch);
+                let stretch = _mm256_loadu_pd(elongation.as_ptr().add(s));
                 let force = _mm256_add_pd(_mm256_mul_pd(stretch, k), _mm256_mul_pd(rate, b));
                 // The branches as masks (ChainBuffers::set_branches).
                 let mut carried = _mm256_loadu_pd(taut.as_ptr().add(s));
@@ -149,19 +147,16 @@ pub(super) unsafe fn derivatives(
                 );
                 // [ẍ, ÿ] of masses 0 and 2 (lo), of 1 and 3 (hi).
                 let (lo, hi) = (_mm256_unpacklo_pd(ax, ay), _mm256_unpackhi_pd(ax, ay));
+                let node = |j: usize| _mm256_loadu_pd(nodes.as_ptr().add(4 * (k + j)));
                 let o = out.as_mut_ptr().add(4 * i);
-                // [ẋ, ẏ] of a mass as the upper half of its node, [ẍ, ÿ]
-                // after it: 128-bit stores, no lane-crossing shuffle.
-                let accelerations = [
-                    _mm256_castpd256_pd128(lo),
-                    _mm256_castpd256_pd128(hi),
-                    _mm256_extractf128_pd::<1>(lo),
-                    _mm256_extractf128_pd::<1>(hi),
-                ];
-                for (j, a) in accelerations.into_iter().enumerate() {
-                    _mm_storeu_pd(o.add(4 * j), _mm_loadu_pd(nodes.as_ptr().add(4 * (k + j) + 2)));
-                    _mm_storeu_pd(o.add(4 * j + 2), a);
-                }
+                // [ẋ, ẏ] is the upper half of a node vector: masses 0 and 1
+                // by half-swaps, 2 and 3 by replacing the lower half of
+                // theirs (one lane-crossing shuffle fewer each).
+                let velocity = |j: usize| _mm_loadu_pd(nodes.as_ptr().add(4 * (k + j) + 2));
+                _mm256_storeu_pd(o, _mm256_permute2f128_pd::<0x21>(node(0), lo));
+                _mm256_storeu_pd(o.add(4), _mm256_permute2f128_pd::<0x21>(node(1), hi));
+                _mm256_storeu_pd(o.add(8), _mm256_insertf128_pd::<0>(lo, velocity(2)));
+                _mm256_storeu_pd(o.add(12), _mm256_insertf128_pd::<0>(hi, velocity(3)));
             }
         }
         if whole < n {
@@ -189,10 +184,42 @@ unsafe fn copy_masses(state: &[f64], nodes: &mut [f64], n: usize) {
     // SAFETY: for i < n, lanes 4i..4i + 4 and 4n + 2 + 4i.. of the 8n + 2
     // states, lanes 4 + 4i.. and 4n + 8 + 4i.. of the 8n + 8 nodes.
     unsafe {
-        for i in (0..n).map(|i| 4 * i) {
+        let mut copy = |i: usize| {
             let (one, two) = (from.as_ptr().add(i), from.as_ptr().add(4 * n + 2 + i));
             _mm256_storeu_pd(to.as_mut_ptr().add(4 + i), _mm256_loadu_pd(one));
             _mm256_storeu_pd(to.as_mut_ptr().add(4 * n + 8 + i), _mm256_loadu_pd(two));
+        };
+        // Two masses a turn (half the loop's counting).
+        for i in (0..n / 2).map(|i| 8 * i) {
+            copy(i);
+            copy(i + 4);
         }
+        if n % 2 == 1 {
+            copy(4 * n - 4);
+        }
+    }
+}
+
+/// The 4×4 transpose: lane `j` of result `i` is lane `i` of `rows[j]`; the
+/// lower-half pairs by inserts, the upper by lane-crossing shuffles (which
+/// cost several times an insert on some CPUs).
+///
+/// # Safety
+/// The CPU must support AVX2 and FMA.
+#[inline]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn transpose(rows: [__m256d; 4]) -> [__m256d; 4] {
+    // SAFETY: register operations only, on a CPU with AVX2. (Rust 1.87 made
+    // them safe where the feature is enabled; the block is for older ones.)
+    #[allow(unused_unsafe)]
+    unsafe {
+        let (t0, t1) = (_mm256_unpacklo_pd(rows[0], rows[1]), _mm256_unpackhi_pd(rows[0], rows[1]));
+        let (t2, t3) = (_mm256_unpacklo_pd(rows[2], rows[3]), _mm256_unpackhi_pd(rows[2], rows[3]));
+        [
+            _mm256_insertf128_pd::<1>(t0, _mm256_castpd256_pd128(t2)),
+            _mm256_insertf128_pd::<1>(t1, _mm256_castpd256_pd128(t3)),
+            _mm256_permute2f128_pd::<0x31>(t0, t2),
+            _mm256_permute2f128_pd::<0x31>(t1, t3),
+        ]
     }
 }
