@@ -35,7 +35,9 @@ impl<'a> Rhs<'a> {
 }
 
 impl OdeSystem for Rhs<'_> {
-    #[inline]
+    /// Inlined into every stage loop (the kernel call is the loop's body;
+    /// left to the heuristics, a build kept one call site out of line).
+    #[inline(always)]
     fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
         let buffers = &mut self.buffers.borrow_mut();
         self.model.derivatives_in(buffers, self.excitation, t, y, dy, None);
