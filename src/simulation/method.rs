@@ -41,11 +41,12 @@ impl Method {
     /// `m_p = m_v/n`), or `2 sqrt(k_s/m_p)` for an undamped one. Rodas4's
     /// step follows the tolerance. The threshold, 2.5e5 s⁻¹ at tol 1e-4 and
     /// growing like `tol^−0.39`, takes Rodas4 for steel fibres from n = 16 at
-    /// tol 1e-4, 26 at 1e-5 and 40 at 1e-6, where the two methods' CPU times
-    /// cross (first second, `solver_probe one N 1 1|2 TOL`: DOPRI5 faster at
-    /// n = 34 and 1e-6, Rodas4 from about 40, 13 % at 44; equal within 10 %
-    /// at 12-14 and 1e-4 and at 24 and 1e-5); the cost of both methods
-    /// against n is measured in docs/work_precision.md.
+    /// tol 1e-4, 26 at 1e-5 and 40 at 1e-6, and at n = 10 from about tol
+    /// 1e-3 on, within 15 % of where the two methods' CPU times cross (first
+    /// second, docs/measurements/method-crossover.md: equal within 2 % at
+    /// n = 14 and 1e-4 and at 22-24 and 1e-5, Rodas4 10 % faster at 40 and
+    /// 1e-6 and 18 % at 10 and 1e-3); the cost of both methods against n is
+    /// measured in docs/work_precision.md.
     pub fn resolve(self, p: &Parameters, tolerance: f64) -> Method {
         if self != Method::Automatic {
             return self;
