@@ -402,7 +402,7 @@ mod tests {
     #[test]
     fn matches_central_differences_on_taut_chains() {
         // A preload keeps every segment of the straight chain stretched.
-        for n in [0, 1, 3, 10] {
+        for n in [0, 1, 2, 3, 10] {
             let p = Parameters { n_masses: n, f_pre: 300.0, ..Parameters::default() };
             assert_eq!(check_model(&p, 1e-3, false, 11 + n as u64), 0);
         }
@@ -412,7 +412,7 @@ mod tests {
     fn matches_central_differences_with_slack_and_clamped_segments() {
         // No preload and scattered masses: segments on both branches, and
         // branches held against the state (as between solver switches).
-        for n in [0, 1, 3, 10] {
+        for n in [0, 1, 2, 3, 10] {
             for (clamp, scramble) in [(false, false), (true, false), (false, true), (true, true)] {
                 let p = Parameters { n_masses: n, clamp_force: clamp, ..Parameters::default() };
                 let slack = check_model(&p, 2e-2, scramble, 5 + n as u64);
