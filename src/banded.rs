@@ -96,17 +96,6 @@ impl Banded {
         self.data[k] += v;
     }
 
-    /// Adds `v[0]` to `(i, j)` and `v[1]` to `(i + 1, j)`, both in the band
-    /// (adjacent in storage: one check).
-    #[inline]
-    pub fn add_pair(&mut self, i: usize, j: usize, v: [f64; 2]) {
-        assert!(self.in_band(i, j) && self.in_band(i + 1, j), "({i}, {j}) outside the band");
-        let k = self.index(i, j);
-        let pair = &mut self.data[k..k + 2];
-        pair[0] += v[0];
-        pair[1] += v[1];
-    }
-
     /// `self = diag · I + scale · src`, with `src` of the same dimension and band;
     /// clears the fill-in area for [`Self::lu_factor`].
     pub fn assign_shifted(&mut self, src: &Banded, scale: f64, diag: f64) {
@@ -150,7 +139,9 @@ impl Banded {
     /// across all seven: where the pivot rows so far do not reach (the
     /// general code's `ju`), row j is zero there, and `x − m·0` and swapping
     /// zeros change nothing. The same operations on the entries that matter,
-    /// in the same order: the same bits as [`Self::factor`].
+    /// in the same order: the same bits as [`Self::factor`] (a stored zero
+    /// may differ in its sign, which no product or sum of the factors and
+    /// solves sees).
     #[inline(always)]
     fn factor_3_3(&mut self) -> Result<(), Singular> {
         // ld = 10, kv = 6: element (i, c) at 9c + 6 + i, so (j + r, j + t)
@@ -186,8 +177,10 @@ impl Banded {
                 }
             }
         }
-        // The pivot rows so far reach at most column interior − 1 + 6.
-        self.factor::<3>(true, interior, (interior + 5).min(n.saturating_sub(1)))
+        // The pivot rows so far reach at most column interior − 1 + 6 (none
+        // when no column was taken here).
+        let ju = if interior == 0 { 0 } else { (interior + 5).min(n - 1) };
+        self.factor::<3>(true, interior, ju)
     }
 
     /// [`Self::lu_factor`] with `kl = KL` when `fixed`, any `kl` otherwise,

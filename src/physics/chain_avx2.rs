@@ -130,7 +130,7 @@ pub(super) unsafe fn derivatives(
         // masses of the one before it (the same operations on the same
         // operands: the same bits). Only n < 4 takes the scalar formula.
         let whole = if n >= 4 { n } else { 0 };
-        let last = (n % 4 != 0 && n >= 4).then_some(n - 4);
+        let last = (n % 4 != 0 && n >= 4).then(|| n - 4);
         // SAFETY: for each start i, i + 4 <= whole <= n: the loads read pulls
         // first + i − 1 ..= first + i + 3 <= 2n + 4 <= padded and nodes
         // first + i .. first + i + 4 <= 2n + 2 < len; the stores write

@@ -1,5 +1,7 @@
-//! The analytic Jacobian `∂f/∂y` and time derivative `∂f/∂t` of
-//! [`Model::derivatives`], for the stiff solver.
+//! The analytic Jacobians of the accelerations, `K = ∂v̇/∂q` and
+//! `C = ∂v̇/∂v`, and the time derivative `∂f/∂t` of [`Model::derivatives`],
+//! for the stiff solver (the full `∂f/∂y = [[0, I], [K, C]]`: the rows
+//! `q̇ = v` are the identity, [`Model::velocity_of`]).
 //!
 //! Derivation (notation of [`super::model`]). Segment `j` joins node
 //! `p = j` to node `q = j + 1`; with `r = q − p`, `l = |r|`, `u = r/l`,
@@ -29,14 +31,16 @@
 //! ∂(I_A φ̈)/∂φ = Σ_fibres [M(D', F_0) + M(D, ∂F_0/∂φ)] + m g (l/2) cos φ
 //! ```
 //!
-//! and `∂(I_A φ̈)/∂y_c = M(D, ∂F_0/∂y_c)` for the other columns. The rows
-//! `ẋ = v` are ones.
+//! and `∂(I_A φ̈)/∂y_c = M(D, ∂F_0/∂y_c)` for the other columns.
 //!
 //! Band: states run along the chains (fibre 1 masses n..1, `[φ, ω]`, fibre 2
-//! masses 1..n, each `[x, y, ẋ, ẏ]`). An acceleration row at offset `o + 2`,
-//! `o + 3` of a mass depends on its neighbours' blocks at `o ∓ 4`, i.e. on
-//! columns `o − 4 ..= o + 7`: `(kl, ku) = (7, 5)` for `n >= 2`; `(5, 4)` for
-//! `n = 1` (the pendulum rows see both masses); `(1, 1)` for `n = 0`.
+//! masses 1..n, each `[x, y, ẋ, ẏ]`), and so do the pairs of `K` and `C`
+//! (positions in state order, [`Layout::pair_of`](super::model::Layout::pair_of)):
+//! a mass's `x`, `y` couple to its neighbours' (`x` of one to `y` of the
+//! next: three pairs away), the pendulum's φ to the first masses (two away):
+//! `(3, 3)` for `n >= 2`, `(2, 2)` for `n = 1`, `(0, 0)` for `n = 0`
+//! ([`Model::reduced_bandwidth`]). The full `∂f/∂y` would have
+//! `(kl, ku) = (7, 5)` for `n >= 2` ([`Model::jacobian_bandwidth`]).
 //!
 //! Time: only the anchor segments depend on `t` explicitly, through the anchor
 //! `q(t)`: `∂F_n/∂t = G_r q̇ + G_w q̈`, with the anchor acceleration `q̈` from
@@ -88,7 +92,8 @@ fn mul(m: &Mat2, v: Vec2) -> Vec2 {
 }
 
 impl Model {
-    /// `(kl, ku)` of [`Self::jacobian`] (see the module docs).
+    /// `(kl, ku)` of the full `∂f/∂y` (see the module docs): the band of the
+    /// stiff solver's fallback storage; the model supplies `K` and `C` instead.
     pub fn jacobian_bandwidth(&self) -> (usize, usize) {
         match self.layout.n {
             0 => (1, 1),
@@ -178,17 +183,17 @@ impl Model {
                     // Node j is segment j − 1's far end (pulled by −F_{j−1})
                     // and segment j's near end (pulled by F_j).
                     let own = lay.pair_of(lay.mass(f, j));
+                    let next = (j < n).then(|| lay.pair_of(lay.mass(f, j + 1)));
+                    let back = (j > 1).then(|| lay.pair_of(lay.mass(f, j - 1)));
                     for r in 0..2 {
                         let mut row = acc.row(own + r);
                         for col in 0..2 {
                             let k = -(prev.0[r][col] + gr[r][col]) * inv_m;
                             row.add(own + col, k, -(prev.1[r][col] + gw[r][col]) * inv_m);
-                            if j < n {
-                                let next = lay.pair_of(lay.mass(f, j + 1));
+                            if let Some(next) = next {
                                 row.add(next + col, gr[r][col] * inv_m, gw[r][col] * inv_m);
                             }
-                            if j > 1 {
-                                let back = lay.pair_of(lay.mass(f, j - 1));
+                            if let Some(back) = back {
                                 row.add(back + col, prev.0[r][col] * inv_m, prev.1[r][col] * inv_m);
                             }
                         }
@@ -351,6 +356,11 @@ mod tests {
         let (pos, vel): (Vec<_>, Vec<_>) =
             (0..len).filter_map(|i| Some((i, m.velocity_of(i)?))).unzip();
         let mut so = SecondOrder::new(pos.clone(), vel.clone(), m.reduced_bandwidth());
+        // Written first at another state, on other branches: every row must
+        // be written again, nothing left over from the first.
+        let other: Vec<f64> = y.iter().map(|v| 1.1 * v + 0.01).collect();
+        let flipped: Vec<bool> = taut.iter().map(|b| !b).collect();
+        m.accelerations(exc, t, &other, &flipped, &mut so.accelerations());
         m.accelerations(exc, t, y, taut, &mut so.accelerations());
         let mut full = vec![vec![0.0; len]; len];
         for (a, (&qa, &va)) in pos.iter().zip(&vel).enumerate() {

@@ -54,8 +54,9 @@ pub trait OdeSystem {
 
     /// For a first-order form of a second-order system: `Some(v)` when
     /// `f_i(t, y) = y_v` identically (state `i` a position, `v` its
-    /// velocity). When every state is a position or the velocity of one, an
-    /// implicit solver eliminates the positions from its linear systems.
+    /// velocity). When every state is a position or the velocity of one and
+    /// [`Self::reduced_bandwidth`] gives their band, an implicit solver
+    /// eliminates the positions from its linear systems.
     fn velocity_of(&self, _i: usize) -> Option<usize> {
         None
     }

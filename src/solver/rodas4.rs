@@ -670,7 +670,11 @@ mod tests {
             (y, s.stats(), s.method.second.as_ref().map(|r| r.bandwidth()))
         };
         let ((reduced, st_r, band), (full, st_f, none)) = (run(true), run(false));
-        assert_eq!((band, none), (Some((1, 1)), None), "the pairs' chain is tridiagonal");
+        assert_eq!(
+            (band, none),
+            (Some((1, 1)), None),
+            "reduced with the declared band, or not at all"
+        );
         let diff = reduced.iter().zip(&full).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
         assert!(diff < 1e-9, "{diff:e}");
         assert_eq!(st_r.accepted, st_f.accepted);

@@ -87,8 +87,8 @@ impl SecondOrder {
     /// outside the reduced band are dropped: the system declared them zero).
     pub fn gather(&mut self, jac: &Banded) {
         let (kl, ku) = self.s.bandwidth();
-        let (pos, vel) = (self.pos.clone(), self.vel.clone());
-        let mut acc = self.accelerations();
+        let Self { pos, vel, k, c, .. } = self;
+        let mut acc = Accelerations { k, c };
         for (a, &va) in vel.iter().enumerate() {
             let mut row = acc.row(a);
             for b in a.saturating_sub(kl)..=(a + ku).min(pos.len() - 1) {
@@ -124,6 +124,7 @@ impl Accelerations<'_> {
     #[inline]
     pub fn row(&mut self, a: usize) -> Row<'_> {
         let ((kl, ku), m) = (self.k.bandwidth(), self.k.dim());
+        assert!(a < m, "row {a} of {m} pairs");
         let first = a.wrapping_sub(kl);
         // Row a's entries lie a column apart: ld − 1 apart in the storage.
         let stride = 2 * kl + ku;

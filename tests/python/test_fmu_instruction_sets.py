@@ -12,6 +12,7 @@ call and kept."""
 from __future__ import annotations
 
 import os
+import pathlib
 import subprocess
 import sys
 
@@ -37,7 +38,19 @@ def run(fmu_dir: str, out: str, simd: str | None, solver: int) -> np.ndarray:
     return np.load(out)
 
 
-@pytest.mark.skipif(os.uname().machine != "x86_64", reason="AVX2 versions exist on x86-64 only")
+def cpu_has_avx2_and_fma() -> bool:
+    """Whether the dispatch would choose the AVX2 versions here (else both runs are portable)."""
+    try:
+        flags = pathlib.Path("/proc/cpuinfo").read_text().split()
+    except OSError:
+        return False
+    return "avx2" in flags and "fma" in flags
+
+
+@pytest.mark.skipif(
+    os.uname().machine != "x86_64" or not cpu_has_avx2_and_fma(),
+    reason="the AVX2 versions exist on x86-64 only and run only where the CPU has AVX2 and FMA",
+)
 @pytest.mark.parametrize("solver", [0, 2], ids=["automatic", "rodas4"])
 def test_portable_build_returns_the_bits_of_the_avx2_one(fmu_dir, tmp_path, solver):
     chosen = run(fmu_dir, str(tmp_path / "chosen.npy"), None, solver)
