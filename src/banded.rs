@@ -267,13 +267,17 @@ impl Banded {
     #[inline(always)]
     pub fn solve(&self, b: &mut [f64]) {
         match (self.kl, self.kl + self.ku) {
-            (1, 2) => self.solve_with::<1, 2>(b, true),
-            (2, 4) => self.solve_with::<2, 4>(b, true),
+            (1, 2) => self.solve_with::<1, 2>(b),
+            (2, 4) => self.solve_with::<2, 4>(b),
             (3, 6) => self.solve_3_6(b),
-            (4, 8) => self.solve_with::<4, 8>(b, true),
-            (5, 9) => self.solve_with::<5, 9>(b, true),
-            (7, 12) => self.solve_with::<7, 12>(b, true),
-            _ => self.solve_with::<1, 1>(b, false),
+            (4, 8) => self.solve_with::<4, 8>(b),
+            (5, 9) => self.solve_with::<5, 9>(b),
+            (7, 12) => self.solve_with::<7, 12>(b),
+            _ if self.n == 0 => {}
+            _ => {
+                self.forward_from(b, 0);
+                self.back_from(b, self.n - 1);
+            }
         }
     }
 
@@ -291,7 +295,7 @@ impl Banded {
     fn solve_3_6(&self, b: &mut [f64]) {
         let (n, ld) = (self.n, self.ld);
         if n <= 7 {
-            return self.solve_with::<3, 6>(b, true);
+            return self.solve_with::<3, 6>(b);
         }
         let a = &self.data[..];
         let b = &mut b[..n];
@@ -341,7 +345,7 @@ impl Banded {
         self.back_from(b, j);
     }
 
-    /// The forward pass of [`Self::solve_with`] from column `j0` on.
+    /// The forward pass of the solve from column `j0` on, for any band.
     fn forward_from(&self, b: &mut [f64], j0: usize) {
         let (n, kl, ld) = (self.n, self.kl, self.ld);
         let kv = kl + self.ku;
@@ -355,7 +359,7 @@ impl Banded {
         }
     }
 
-    /// The back substitution of [`Self::solve_with`] from column `j0` down.
+    /// The back substitution of the solve from column `j0` down, for any band.
     fn back_from(&self, b: &mut [f64], j0: usize) {
         let (kv, ld) = (self.kl + self.ku, self.ld);
         for j in (0..=j0).rev() {
@@ -369,62 +373,52 @@ impl Banded {
         }
     }
 
-    /// [`Self::solve`] with `kl = KL`, `kl + ku = KV` when `fixed`. U's
+    /// [`Self::solve`] with `kl = KL`, `kl + ku = KV`: fixed-length updates
+    /// wherever a column's band is whole (all but the last `KL` columns of the
+    /// forward pass and the first `KV` of the back substitution), the general
+    /// ones at the ends ([`Self::forward_from`], [`Self::back_from`]). U's
     /// columns are pre-scaled by `1/U_jj` ([`Self::lu_factor`]), which takes
     /// the division off the chain from one column to the next.
     #[inline(always)]
-    fn solve_with<const KL: usize, const KV: usize>(&self, b: &mut [f64], fixed: bool) {
-        let (n, kl, ld) = (self.n, self.kl, self.ld);
-        let kv = kl + self.ku;
+    fn solve_with<const KL: usize, const KV: usize>(&self, b: &mut [f64]) {
+        let (n, ld) = (self.n, self.ld);
         let a = &self.data[..];
         let b = &mut b[..n];
-        // L: the interchanges and multipliers, column by column.
-        // `cur` carries the row the next column needs in a register (no
+        // L: the interchanges and multipliers, column by column. `cur`
+        // carries the row the next column needs in a register (no
         // interchange: the common case), off the store-and-reload chain.
-        let l_columns = if kl > 0 { n - 1 } else { 0 };
+        let mut j = 0;
         let mut cur = b.first().copied().unwrap_or(0.0);
-        for j in 0..l_columns {
-            let km = kl.min(n - 1 - j);
+        while j + KL < n {
             if self.pivots[j] != j {
                 b.swap(j, self.pivots[j]);
                 cur = b[j];
             }
-            let rest = &mut b[j + 1..];
-            let col = j * ld + kv;
-            if fixed && km == KL {
-                let x: &mut [f64; KL] = (&mut rest[..KL]).try_into().unwrap();
-                let m: &[f64; KL] = a[col + 1..col + 1 + KL].try_into().unwrap();
-                for r in 0..KL {
-                    x[r] = (-m[r]).mul_add(cur, x[r]);
-                }
-            } else {
-                for (x, m) in rest[..km].iter_mut().zip(&a[col + 1..=col + km]) {
-                    *x = (-m).mul_add(cur, *x);
-                }
+            let col = j * ld + KV;
+            let x: &mut [f64; KL] = (&mut b[j + 1..j + 1 + KL]).try_into().unwrap();
+            let m: &[f64; KL] = a[col + 1..col + 1 + KL].try_into().unwrap();
+            for r in 0..KL {
+                x[r] = (-m[r]).mul_add(cur, x[r]);
             }
-            cur = rest[0];
+            cur = x[0];
+            j += 1;
         }
+        self.forward_from(b, j);
         // U: back substitution, column-oriented, `cur` as above.
-        let mut cur = b.last().copied().unwrap_or(0.0);
-        for j in (0..n).rev() {
-            let col = j * ld + kv;
-            let bj = cur;
-            b[j] = bj * self.inv_diag[j];
-            if fixed && j >= KV {
-                let x: &mut [f64; KV] = (&mut b[j - KV..j]).try_into().unwrap();
-                let u: &[f64; KV] = a[col - KV..col].try_into().unwrap();
-                for r in 0..KV {
-                    x[r] = (-u[r]).mul_add(bj, x[r]);
-                }
-                cur = x[KV - 1];
-            } else {
-                let lo = j.saturating_sub(kv);
-                for (x, u) in b[lo..j].iter_mut().zip(&a[col - (j - lo)..col]) {
-                    *x = (-u).mul_add(bj, *x);
-                }
-                cur = if j > 0 { b[j - 1] } else { 0.0 };
+        let Some(mut j) = n.checked_sub(1) else { return };
+        let mut cur = b[j];
+        while j >= KV {
+            let col = j * ld + KV;
+            b[j] = cur * self.inv_diag[j];
+            let x: &mut [f64; KV] = (&mut b[j - KV..j]).try_into().unwrap();
+            let u: &[f64; KV] = a[col - KV..col].try_into().unwrap();
+            for r in 0..KV {
+                x[r] = (-u[r]).mul_add(cur, x[r]);
             }
+            cur = x[KV - 1];
+            j -= 1;
         }
+        self.back_from(b, j);
     }
 }
 

@@ -262,8 +262,10 @@ impl Rodas4Method {
         }
     }
 
-    /// With `f0 = f(t, y)`: the Jacobian and `∂f/∂t` at `(t, y)`, from the
-    /// system if it provides them, else by finite differences.
+    /// With `f0 = f(t, y)`: the Jacobian (for a reduced system the
+    /// accelerations' `K`, `C`, from [`OdeSystem::accelerations`] or gathered
+    /// from the full one) and `∂f/∂t` at `(t, y)`, from the system if it
+    /// provides them, else by finite differences.
     fn prepare<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64], stats: &mut Stats) {
         let reduced = self.second.as_mut();
         if !reduced.is_some_and(|r| sys.accelerations(t, y, &mut r.accelerations())) {

@@ -79,7 +79,8 @@ impl SecondOrder {
     }
 
     /// `(K_ab, C_ab)` as last written.
-    pub fn entries(&self, a: usize, b: usize) -> (f64, f64) {
+    #[cfg(test)]
+    pub(crate) fn entries(&self, a: usize, b: usize) -> (f64, f64) {
         (self.k.get(a, b), self.c.get(a, b))
     }
 
@@ -193,12 +194,7 @@ fn reduced_solve(so: &mut SecondOrder, b: &mut [f64]) {
     let r = &mut so.r[..m];
     match (kl, ku) {
         (3, 3) => rows_times::<3, 3, 7, 10, 55>(&so.k, &so.q, r),
-        _ => {
-            for (a, r) in r.iter_mut().enumerate() {
-                let columns = a.saturating_sub(kl)..=(a + ku).min(m - 1);
-                *r = columns.fold(0.0, |sum, c| so.k.get(a, c).mul_add(so.q[c + kl], sum));
-            }
-        }
+        _ => r.iter_mut().enumerate().for_each(|(a, r)| *r = row_times(&so.k, &so.q, a)),
     }
     for (r, &v) in r.iter_mut().zip(&so.vel) {
         *r = alpha.mul_add(b[v], *r);
@@ -210,6 +206,14 @@ fn reduced_solve(so: &mut SecondOrder, b: &mut [f64]) {
         b[v] = dv;
     }
 }
+}
+
+/// Row `a` of `K q`, `q` with `kl` zeros before: any band, any row.
+#[inline(always)]
+fn row_times(k: &Banded, q: &[f64], a: usize) -> f64 {
+    let ((kl, ku), m) = (k.bandwidth(), k.dim());
+    let columns = a.saturating_sub(kl)..=(a + ku).min(m - 1);
+    columns.fold(0.0, |sum, c| k.data[k.index(a, c)].mul_add(q[c + kl], sum))
 }
 
 /// `r = K q` for `K` of band `(KL, KU)` (width `W`, leading dimension `LD`)
@@ -231,12 +235,7 @@ fn rows_times<
 ) {
     debug_assert!(W == KL + KU + 1 && LD == 2 * KL + KU + 1 && SPAN == (W - 1) * (LD - 1) + 1);
     let m = r.len();
-    #[inline(always)]
-    fn edge<const KL: usize, const KU: usize>(k: &Banded, q: &[f64], m: usize, a: usize) -> f64 {
-        let columns = a.saturating_sub(KL)..=(a + KU).min(m - 1);
-        columns.fold(0.0, |sum, c| k.data[k.index(a, c)].mul_add(q[c + KL], sum))
-    }
-    let edge = |a| edge::<KL, KU>(k, q, m, a);
+    let edge = |a| row_times(k, q, a);
     if m < W {
         r.iter_mut().enumerate().for_each(|(a, r)| *r = edge(a));
         return;
