@@ -34,6 +34,7 @@ use super::pendulum::attachment;
 use super::scalar::Scalar;
 use super::switching;
 use crate::solver::events::side;
+use crate::solver::SwitchInputs;
 
 /// Position and velocity of a node.
 pub type Node<S = f64> = (Vec2<S>, Vec2<S>);
@@ -212,9 +213,15 @@ impl Model {
         } else if j > self.layout.n {
             anchor
         } else {
-            let o = self.layout.mass(f, j);
-            ([y[o], y[o + 1]], [y[o + 2], y[o + 3]])
+            self.mass_node(f, j, y)
         }
+    }
+
+    /// Mass `j` (1..=n) of fibre `f` as a node.
+    #[inline]
+    fn mass_node<S: Scalar>(&self, f: usize, j: usize, y: &[S]) -> Node<S> {
+        let o = self.layout.mass(f, j);
+        ([y[o], y[o + 1]], [y[o + 2], y[o + 3]])
     }
 
     /// Calls `visit(j, element)` for the segments j = 0..=n of fibre `f`,
@@ -255,6 +262,41 @@ impl Model {
         for (f, &anchor) in self.anchors(exc, t).iter().enumerate() {
             self.walk(f, y, d, anchor, |j, e| g[f * segments + j] = e.length - self.segment.rest);
         }
+    }
+
+    /// Switching function `i` of [`Self::switches`] alone, bit for bit (the
+    /// same nodes, the same element), reading `y` at [`Self::switch_inputs`]
+    /// only.
+    pub fn switch(&self, exc: &Excitation, i: usize, t: f64, y: &[f64]) -> f64 {
+        let n = self.layout.n;
+        let (f, j) = (i / (n + 1), i % (n + 1));
+        let pend = self.layout.pendulum();
+        let node = |k: usize| match k {
+            0 => attachment(self.p.d, y[pend], y[pend + 1]),
+            k if k > n => self.anchors(exc, t)[f],
+            k => self.mass_node(f, k, y),
+        };
+        let (from, to) = (node(j), node(j + 1));
+        Element::between(from.0, from.1, to.0, to.1).length - self.segment.rest
+    }
+
+    /// The states switching function `i` reads: those of its segment's end
+    /// nodes (`[φ, ω]` for D, `[x, y, ẋ, ẏ]` for a mass; an anchor is a
+    /// function of time).
+    pub fn switch_inputs(&self, i: usize) -> SwitchInputs {
+        let n = self.layout.n;
+        let (f, j) = (i / (n + 1), i % (n + 1));
+        let mut inputs = SwitchInputs::default();
+        for k in [j, j + 1] {
+            if k == 0 {
+                let pend = self.layout.pendulum();
+                inputs.extend([pend, pend + 1]);
+            } else if k <= n {
+                let o = self.layout.mass(f, k);
+                inputs.extend(o..o + 4);
+            }
+        }
+        inputs
     }
 
     /// Right-hand side `dy/dt` with the segments' branches fixed: segment
@@ -467,6 +509,27 @@ mod tests {
         use crate::model_description::{vr, Kind, VARIABLES};
         let v = VARIABLES.iter().find(|v| v.kind == Kind::Integer && v.vr == vr::N_MASSES);
         assert_eq!(v.unwrap().max, Some(MAX_MASSES as f64));
+    }
+
+    #[test]
+    fn a_switch_alone_is_its_value_among_all_and_reads_only_its_inputs() {
+        // Every switching function of a swung, excited state, bit for bit;
+        // the states outside its inputs made NaN change nothing.
+        for n in [0, 1, 3, 10] {
+            let (m, mut e, _) = model(n);
+            e.x0 = 0.01;
+            let mut y = m.initial_state(&e, 0.0);
+            y.iter_mut().enumerate().for_each(|(i, v)| *v += 1e-4 * (i as f64).sin());
+            y[m.layout().pendulum()] = 0.05;
+            let (t, mut g) = (0.013, vec![0.0; m.switch_count()]);
+            m.switches(&e, t, &y, &mut g);
+            for (i, &gi) in g.iter().enumerate() {
+                let inputs = m.switch_inputs(i);
+                let mut only = vec![f64::NAN; y.len()];
+                inputs.iter().for_each(|&k| only[k] = y[k]);
+                assert_eq!(m.switch(&e, i, t, &only).to_bits(), gi.to_bits(), "n {n}, switch {i}");
+            }
+        }
     }
 
     #[test]

@@ -6,7 +6,7 @@ use std::cell::RefCell;
 use crate::physics::chain::ChainBuffers;
 use crate::physics::excitation::Excitation;
 use crate::physics::model::Model;
-use crate::solver::{Accelerations, OdeSystem};
+use crate::solver::{Accelerations, OdeSystem, SwitchInputs};
 
 /// The model, the excitation and the branches of eq. 2 form the ODE the
 /// solver integrates.
@@ -74,6 +74,14 @@ impl OdeSystem for Rhs<'_> {
     /// master's root finder, [`super::Simulation::hold_branches`]).
     fn switches(&self, t: f64, y: &[f64], g: &mut [f64]) {
         self.model.switches(self.excitation, t, y, g);
+    }
+
+    fn switch_inputs(&self, i: usize) -> Option<SwitchInputs> {
+        Some(self.model.switch_inputs(i))
+    }
+
+    fn switch(&self, i: usize, t: f64, y: &[f64]) -> f64 {
+        self.model.switch(self.excitation, i, t, y)
     }
 
     #[inline]

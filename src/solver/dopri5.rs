@@ -129,6 +129,15 @@ impl Method for Dopri5Method {
         &self.stage
     }
 
+    fn dense_at(&mut self, y: &[f64], h: f64, theta: f64, states: &[usize]) -> &[f64] {
+        let th1 = 1.0 - theta;
+        for &i in states {
+            let k = self.k.each_ref().map(|k| k[i]);
+            self.stage[i] = interpolant(y[i], self.y_new[i], k, h, theta, th1);
+        }
+        &self.stage
+    }
+
     fn advance(&mut self) -> Option<&mut [f64]> {
         // FSAL: f at the end of the step is the next step's k1 (its
         // finiteness entered the error estimate through E7).
@@ -250,17 +259,26 @@ crate::simd::multiversion! {
 /// with `Δ = y_new − y`, `B = h k1 − Δ` (Hairer's `contd5`).
 fn interpolate(m: &mut Dopri5Method, y: &[f64], h: f64, theta: f64) {
     let n = y.len();
-    let [k1, _, k3, k4, k5, k6, k7] = m.k.each_ref().map(|k| &k[..n]);
+    let [k1, k2, k3, k4, k5, k6, k7] = m.k.each_ref().map(|k| &k[..n]);
     let (out, y_new) = (&mut m.stage[..n], &m.y_new[..n]);
     let th1 = 1.0 - theta;
     for i in 0..n {
-        let delta = y_new[i] - y[i];
-        let b = h * k1[i] - delta;
-        let c = delta - h * k7[i] - b;
-        let d = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
-        out[i] = y[i] + theta * (delta + th1 * (b + theta * (c + th1 * d)));
+        let k = [k1[i], k2[i], k3[i], k4[i], k5[i], k6[i], k7[i]];
+        out[i] = interpolant(y[i], y_new[i], k, h, theta, th1);
     }
 }
+}
+
+/// One component of [`interpolate`] from its values `y`, `y_new` and
+/// stages `k` (`k[1]` unused), `th1 = 1 − θ`.
+#[inline(always)]
+fn interpolant(y: f64, y_new: f64, k: [f64; 7], h: f64, theta: f64, th1: f64) -> f64 {
+    let [k1, _, k3, k4, k5, k6, k7] = k;
+    let delta = y_new - y;
+    let b = h * k1 - delta;
+    let c = delta - h * k7 - b;
+    let d = h * (D1 * k1 + D3 * k3 + D4 * k4 + D5 * k5 + D6 * k6 + D7 * k7);
+    y + theta * (delta + th1 * (b + theta * (c + th1 * d)))
 }
 
 #[cfg(test)]

@@ -16,7 +16,7 @@ pub fn first_change(g0: &[f64], g1: &[f64]) -> Option<usize> {
 
 /// Earliest `θ ∈ (0, 1]` at which some switching function leaves the side
 /// it has at `θ = 0` (values `g0`), given its values `g1` at `θ = 1` and
-/// `eval(θ, g)` evaluating all of them along the step.
+/// `eval(i, θ)` evaluating component `i` along the step.
 ///
 /// Each component that changed sides is bracketed by the Illinois variant of
 /// regula falsi until the bracket is below `tol` (in θ); the result is the
@@ -24,13 +24,7 @@ pub fn first_change(g0: &[f64], g1: &[f64]) -> Option<usize> {
 /// sees the switched branch. Components that change twice within the step
 /// go unseen; the error control keeps steps short enough for the model's
 /// switching frequencies.
-pub fn locate(
-    g0: &[f64],
-    g1: &[f64],
-    tol: f64,
-    scratch: &mut [f64],
-    mut eval: impl FnMut(f64, &mut [f64]),
-) -> f64 {
+pub fn locate(g0: &[f64], g1: &[f64], tol: f64, mut eval: impl FnMut(usize, f64) -> f64) -> f64 {
     let mut earliest = 1.0;
     for i in 0..g0.len() {
         if side(g0[i]) == side(g1[i]) {
@@ -38,10 +32,7 @@ pub fn locate(
         }
         // Bracket [a, b] with g_i(a) on the old side and g_i(b) on the new one.
         let (mut a, mut b) = (0.0, earliest);
-        let (mut ga, mut gb) = (g0[i], {
-            eval(earliest, scratch);
-            scratch[i]
-        });
+        let (mut ga, mut gb) = (g0[i], eval(i, earliest));
         if side(ga) == side(gb) {
             continue; // changes only after an earlier component did
         }
@@ -56,8 +47,7 @@ pub fn locate(
             if !(m > a && m < b) {
                 m = 0.5 * (a + b);
             }
-            eval(m, scratch);
-            let gm = scratch[i];
+            let gm = eval(i, m);
             if side(gm) == side(ga) {
                 (a, ga) = (m, gm);
                 if replaced_a_last == Some(true) {
@@ -80,19 +70,14 @@ pub fn locate(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::array::from_fn;
 
     #[test]
     fn finds_the_earliest_crossing_on_the_new_side() {
         // g_0 = θ − 0.7, g_1 = 0.3 − θ, g_2 = 1 (no change): the earliest is 0.3.
-        let f = |th: f64, g: &mut [f64]| {
-            g[0] = th - 0.7;
-            g[1] = 0.3 - th;
-            g[2] = 1.0;
-        };
-        let (mut g0, mut g1, mut scratch) = ([0.0; 3], [0.0; 3], [0.0; 3]);
-        f(0.0, &mut g0);
-        f(1.0, &mut g1);
-        let th = locate(&g0, &g1, 1e-12, &mut scratch, f);
+        let f = |i: usize, th: f64| [th - 0.7, 0.3 - th, 1.0][i];
+        let (g0, g1): ([f64; 3], [f64; 3]) = (from_fn(|i| f(i, 0.0)), from_fn(|i| f(i, 1.0)));
+        let th = locate(&g0, &g1, 1e-12, f);
         assert!(th >= 0.3 && th - 0.3 < 1e-12, "{th}");
         assert_eq!(first_change(&g0, &g1), Some(0));
     }
@@ -100,8 +85,8 @@ mod tests {
     #[test]
     fn converges_on_curved_functions() {
         // exp(4θ) − 2 crosses at ln(2)/4.
-        let f = |th: f64, g: &mut [f64]| g[0] = (4.0 * th).exp() - 2.0;
-        let th = locate(&[-1.0], &[(4f64).exp() - 2.0], 1e-13, &mut [0.0], f);
+        let f = |_: usize, th: f64| (4.0 * th).exp() - 2.0;
+        let th = locate(&[-1.0], &[(4f64).exp() - 2.0], 1e-13, f);
         assert!((th - 2f64.ln() / 4.0).abs() < 1e-12, "{th}");
     }
 }

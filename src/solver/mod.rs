@@ -89,11 +89,55 @@ pub trait OdeSystem {
     /// Evaluates the switching functions into `g` (length [`Self::switch_count`]).
     fn switches(&self, _t: f64, _y: &[f64], _g: &mut [f64]) {}
 
+    /// The states switching function `i` reads, when [`Self::switch`]
+    /// evaluates it alone (locating a switch then interpolates just those);
+    /// `None`, the default: only [`Self::switches`] evaluates it.
+    fn switch_inputs(&self, _i: usize) -> Option<SwitchInputs> {
+        None
+    }
+
+    /// Switching function `i` at `(t, y)`, reading `y` only at
+    /// [`Self::switch_inputs`]: the value [`Self::switches`] gives, bit for
+    /// bit. The default evaluates them all (and allocates): a system with
+    /// switch inputs overrides it.
+    fn switch(&self, i: usize, t: f64, y: &[f64]) -> f64 {
+        let mut g = vec![0.0; self.switch_count()];
+        self.switches(t, y, &mut g);
+        g[i]
+    }
+
     /// [`Self::rhs`] and [`Self::switches`] at one point: a system that
     /// computes both from the same intermediate values does it in one pass.
     fn rhs_and_switches(&self, t: f64, y: &[f64], dy: &mut [f64], g: &mut [f64]) {
         self.rhs(t, y, dy);
         self.switches(t, y, g);
+    }
+}
+
+/// The states one switching function reads ([`OdeSystem::switch_inputs`]):
+/// at most [`SwitchInputs::MAX`], held inline.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct SwitchInputs {
+    states: [usize; Self::MAX],
+    len: usize,
+}
+
+impl SwitchInputs {
+    pub const MAX: usize = 8;
+
+    /// Appends `states` (up to [`Self::MAX`] in all).
+    pub fn extend(&mut self, states: impl IntoIterator<Item = usize>) {
+        for i in states {
+            self.states[self.len] = i;
+            self.len += 1;
+        }
+    }
+}
+
+impl std::ops::Deref for SwitchInputs {
+    type Target = [usize];
+    fn deref(&self) -> &[usize] {
+        &self.states[..self.len]
     }
 }
 

@@ -213,7 +213,12 @@ impl Method for Rodas4Method {
     }
 
     fn dense(&mut self, y: &[f64], _h: f64, theta: f64) -> &[f64] {
-        self.interpolate(y, theta);
+        self.interpolate(y, theta, None);
+        &self.work
+    }
+
+    fn dense_at(&mut self, y: &[f64], _h: f64, theta: f64, states: &[usize]) -> &[f64] {
+        self.interpolate(y, theta, Some(states));
         &self.work
     }
 
@@ -322,8 +327,9 @@ impl Rodas4Method {
     /// The state at `t + θh` of the step just taken from `y` (to `y_1` in
     /// `stage`, stages in `k`), into `work` (`rodas.f`, `CONTRO`). The
     /// θ-independent sums `Σ d2_j k_j`, `Σ d3_j k_j` are formed once a step,
-    /// at the first call: locating a switch evaluates many θ.
-    fn interpolate(&mut self, y: &[f64], theta: f64) {
+    /// at the first call: locating a switch evaluates many θ. Only the
+    /// components `states` when given.
+    fn interpolate(&mut self, y: &[f64], theta: f64, states: Option<&[usize]>) {
         let n = y.len();
         if !self.dense_ready {
             self.dense_ready = true;
@@ -337,8 +343,10 @@ impl Rodas4Method {
         let (out, y1) = (&mut self.work[..n], &self.stage[..n]);
         let (c3, c4) = (&self.c3[..n], &self.c4[..n]);
         let th1 = 1.0 - theta;
-        for i in 0..n {
-            out[i] = th1 * y[i] + theta * (y1[i] + th1 * (c3[i] + theta * c4[i]));
+        let at = |i: usize| th1 * y[i] + theta * (y1[i] + th1 * (c3[i] + theta * c4[i]));
+        match states {
+            Some(states) => states.iter().for_each(|&i| out[i] = at(i)),
+            None => out.iter_mut().enumerate().for_each(|(i, o)| *o = at(i)),
         }
     }
 }
@@ -620,7 +628,7 @@ mod tests {
             Manufactured.rhs(0.0, &y, &mut s.f0);
             s.prepare(&Manufactured, 0.0, &y, &mut Stats::default());
             stages(&mut s, &Manufactured, 0.0, &y, h, &mut Stats::default());
-            s.interpolate(&y, 0.5);
+            s.interpolate(&y, 0.5, None);
             (s.work[0] - (0.5 * h).sin()).abs() + (s.work[1] - (0.5 * h).cos()).abs()
         };
         let order = (midpoint_error(0.1) / midpoint_error(0.05)).log2();

@@ -62,6 +62,10 @@ pub trait Method: Clone + std::fmt::Debug + PartialEq {
     /// The state at `t + θh` within the last step (from `y`, of size `h`).
     fn dense(&mut self, y: &[f64], h: f64, theta: f64) -> &[f64];
 
+    /// [`Self::dense`] at the components `states` only (the others of the
+    /// returned state are left as they were), with the same values.
+    fn dense_at(&mut self, y: &[f64], h: f64, theta: f64, states: &[usize]) -> &[f64];
+
     /// After an accepted step kept whole: prepares the next step from its
     /// end. Returns where the loop puts `f` at the end, `None` when the
     /// method has it already (first same as last).
@@ -184,9 +188,20 @@ impl<M: Method> Stepper<M> {
                 if first_change(&self.g[0], &self.g[1]).is_some() {
                     // The step integrated the old branches throughout: keep
                     // it up to the switch, from the dense output.
+                    // A switching function that reads a few states is
+                    // evaluated alone, on those states of the dense output.
                     let [g0, g1, mut scratch] = std::mem::take(&mut self.g);
-                    let theta = locate(&g0, &g1, SWITCH_TOL, &mut scratch, |theta, g| {
-                        sys.switches(*t + theta * h, method.dense(y, h, theta), g);
+                    let theta = locate(&g0, &g1, SWITCH_TOL, |i, theta| {
+                        let at = *t + theta * h;
+                        match sys.switch_inputs(i) {
+                            Some(states) => {
+                                sys.switch(i, at, method.dense_at(y, h, theta, &states))
+                            }
+                            None => {
+                                sys.switches(at, method.dense(y, h, theta), &mut scratch);
+                                scratch[i]
+                            }
+                        }
                     });
                     self.g = [g0, g1, scratch];
                     y.copy_from_slice(method.dense(y, h, theta));
@@ -267,7 +282,7 @@ fn initial_step<M: Method, S: OdeSystem>(
 #[cfg(test)]
 mod tests {
     //! The loop's contract, checked with both methods.
-    use super::super::test_systems::{Blowup, Fall, Oscillator};
+    use super::super::test_systems::{Blowup, Fall, FallAlone, Oscillator};
     use super::super::{Dopri5, Rodas4};
     use super::*;
 
@@ -301,6 +316,24 @@ mod tests {
             let r = s.integrate(&Fall { on: false }, &mut t, &mut y, 3.0, 10_000);
             assert_eq!((r, t), (Ok(Outcome::Reached), 3.0));
             assert!((y[0] + (3.0 - 2f64.sqrt()) * 2f64.sqrt()).abs() < 1e-8, "x(3) = {}", y[0]);
+        });
+    }
+
+    #[test]
+    fn a_switch_evaluated_alone_is_located_where_all_together_locate_it() {
+        // The same steps; the dense output at the switch's input only gives
+        // the same θ, bit for bit.
+        with_both!(2, 1e-6, |s| {
+            let mut alone = s.clone();
+            let (mut t, mut y) = (0.0, vec![1.0, 0.3]);
+            let (mut ta, mut ya) = (t, y.clone());
+            let r = s.integrate(&Fall { on: true }, &mut t, &mut y, 3.0, 10_000);
+            let ra = alone.integrate(&FallAlone(Fall { on: true }), &mut ta, &mut ya, 3.0, 10_000);
+            assert_eq!(
+                (r, t.to_bits(), y[0].to_bits(), y[1].to_bits()),
+                (ra, ta.to_bits(), ya[0].to_bits(), ya[1].to_bits())
+            );
+            assert_eq!(r, Ok(Outcome::Switched));
         });
     }
 

@@ -1,7 +1,7 @@
 //! Small ODEs with known solutions and a reproducible random source, shared
 //! by the solvers' and the model's tests.
 
-use super::OdeSystem;
+use super::{OdeSystem, SwitchInputs};
 
 /// Harmonic oscillator `y'' = −y`: from `(1, 0)` the solution is `(cos t, −sin t)`.
 pub struct Oscillator;
@@ -28,6 +28,30 @@ impl OdeSystem for Fall {
     }
     fn switches(&self, _t: f64, y: &[f64], g: &mut [f64]) {
         g[0] = y[0];
+    }
+}
+
+/// [`Fall`] with its switching function declared to read `x` alone
+/// ([`OdeSystem::switch_inputs`]).
+pub struct FallAlone(pub Fall);
+
+impl OdeSystem for FallAlone {
+    fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
+        self.0.rhs(t, y, dy);
+    }
+    fn switch_count(&self) -> usize {
+        1
+    }
+    fn switches(&self, t: f64, y: &[f64], g: &mut [f64]) {
+        self.0.switches(t, y, g);
+    }
+    fn switch_inputs(&self, _i: usize) -> Option<SwitchInputs> {
+        let mut x = SwitchInputs::default();
+        x.extend([0]);
+        Some(x)
+    }
+    fn switch(&self, _i: usize, _t: f64, y: &[f64]) -> f64 {
+        y[0]
     }
 }
 
