@@ -208,12 +208,14 @@ fn reduced_solve(so: &mut SecondOrder, b: &mut [f64]) {
 }
 }
 
-/// Row `a` of `K q`, `q` with `kl` zeros before: any band, any row.
+/// Row `a` of `K q`, `q` with `kl` zeros before: any band, any row. Row
+/// `a`'s entries lie `ld − 1` apart in the storage.
 #[inline(always)]
 fn row_times(k: &Banded, q: &[f64], a: usize) -> f64 {
     let ((kl, ku), m) = (k.bandwidth(), k.dim());
-    let columns = a.saturating_sub(kl)..=(a + ku).min(m - 1);
-    columns.fold(0.0, |sum, c| k.data[k.index(a, c)].mul_add(q[c + kl], sum))
+    let (first, last) = (a.saturating_sub(kl), (a + ku).min(m - 1));
+    let entries = k.data[k.index(a, first)..].iter().step_by(2 * kl + ku);
+    entries.zip(&q[first + kl..=last + kl]).fold(0.0, |sum, (k, q)| k.mul_add(*q, sum))
 }
 
 /// `r = K q` for `K` of band `(KL, KU)` (width `W`, leading dimension `LD`)
