@@ -186,7 +186,7 @@ impl Model {
                     let next = (j < n).then(|| lay.pair_of(lay.mass(f, j + 1)));
                     let back = (j > 1).then(|| lay.pair_of(lay.mass(f, j - 1)));
                     for r in 0..2 {
-                        let mut row = acc.row(own + r);
+                        let mut row = RowWindow::new(own + r);
                         for col in 0..2 {
                             let k = -(prev.0[r][col] + gr[r][col]) * inv_m;
                             row.add(own + col, k, -(prev.1[r][col] + gw[r][col]) * inv_m);
@@ -200,13 +200,14 @@ impl Model {
                         if j == 1 {
                             row.add(p0, -at_d.0[r] * inv_m, -at_d.1[r] * inv_m);
                         }
+                        row.write(acc);
                     }
                 }
                 (prev, from) = ((gr, gw), to);
             }
         }
         let inv_i = 1.0 / self.p.i_a;
-        let mut row = acc.row(p0);
+        let mut row = RowWindow::new(p0);
         row.add(p0, pendulum.0 * inv_i, pendulum.1 * inv_i);
         if n > 0 {
             for (f, cols) in first_mass.iter().enumerate() {
@@ -216,6 +217,7 @@ impl Model {
                 }
             }
         }
+        row.write(acc);
     }
 
     /// Writes `∂f/∂t` of [`Self::derivatives`] at `(t, y)` on the branches
@@ -264,6 +266,33 @@ impl Model {
                 }
             }
         }
+    }
+}
+
+/// A row `a` of `K` and `C` as it is formed: the columns `a − 3 ..= a + 3`
+/// of the reduced band (at most `(3, 3)`), each the sum of its terms.
+struct RowWindow {
+    a: usize,
+    k: [f64; 7],
+    c: [f64; 7],
+}
+
+impl RowWindow {
+    fn new(a: usize) -> Self {
+        Self { a, k: [0.0; 7], c: [0.0; 7] }
+    }
+
+    /// Adds `dk` to `K_ab` and `dc` to `C_ab`.
+    #[inline(always)]
+    fn add(&mut self, b: usize, dk: f64, dc: f64) {
+        let t = b + 3 - self.a;
+        self.k[t] += dk;
+        self.c[t] += dc;
+    }
+
+    #[inline(always)]
+    fn write(&self, acc: &mut Accelerations) {
+        acc.write_row(self.a, 3, &self.k, &self.c);
     }
 }
 

@@ -33,6 +33,8 @@ pub struct SecondOrder {
     /// `b_q` with `kl` zeros before and `ku` after; the reduced right-hand side.
     q: Vec<f64>,
     r: Vec<f64>,
+    /// A row of `K` and one of `C` for [`Self::gather`].
+    window: Vec<f64>,
 }
 
 impl SecondOrder {
@@ -45,7 +47,8 @@ impl SecondOrder {
         let s = Banded::new(m, kl, ku);
         let (kl, ku) = s.bandwidth();
         let (k, c, q, r) = (s.clone(), s.clone(), vec![0.0; m + kl + ku], vec![0.0; m]);
-        Self { pos, vel, k, c, s, alpha: 0.0, q, r }
+        let window = vec![0.0; 2 * (kl + ku + 1)];
+        Self { pos, vel, k, c, s, alpha: 0.0, q, r, window }
     }
 
     /// The reduction for `sys` when every state is a position or the
@@ -88,13 +91,17 @@ impl SecondOrder {
     /// outside the reduced band are dropped: the system declared them zero).
     pub fn gather(&mut self, jac: &Banded) {
         let (kl, ku) = self.s.bandwidth();
-        let Self { pos, vel, k, c, .. } = self;
+        let Self { pos, vel, k, c, window, .. } = self;
+        let (wk, wc) = window.split_at_mut(kl + ku + 1);
         let mut acc = Accelerations { k, c };
         for (a, &va) in vel.iter().enumerate() {
-            let mut row = acc.row(a);
-            for b in a.saturating_sub(kl)..=(a + ku).min(pos.len() - 1) {
-                row.add(b, jac.get(va, pos[b]), jac.get(va, vel[b]));
+            for (t, (wk, wc)) in wk.iter_mut().zip(wc.iter_mut()).enumerate() {
+                let b = (a + t).wrapping_sub(kl);
+                let inside = b < pos.len();
+                *wk = if inside { jac.get(va, pos[b]) } else { 0.0 };
+                *wc = if inside { jac.get(va, vel[b]) } else { 0.0 };
             }
+            acc.write_row(a, kl, wk, wc);
         }
     }
 
@@ -120,46 +127,31 @@ pub struct Accelerations<'a> {
 }
 
 impl Accelerations<'_> {
-    /// Row `a` of `K` and `C`, cleared: every row is written once, so no
-    /// pass clears the whole band first.
-    #[inline]
-    pub fn row(&mut self, a: usize) -> Row<'_> {
-        let ((kl, ku), m) = (self.k.bandwidth(), self.k.dim());
-        assert!(a < m, "row {a} of {m} pairs");
-        let first = a.wrapping_sub(kl);
-        // Row a's entries lie a column apart: ld − 1 apart in the storage.
-        let stride = 2 * kl + ku;
-        let (k, c) = (&mut self.k.data, &mut self.c.data);
-        for b in a.saturating_sub(kl)..=(a + ku).min(m - 1) {
-            let i = b * stride + kl + ku + a;
-            (k[i], c[i]) = (0.0, 0.0);
-        }
-        let start = first.wrapping_mul(stride).wrapping_add(kl + ku + a);
-        Row { first, width: kl + ku + 1, start, stride, k, c }
+    /// `(kl, ku)`: row `a` has the columns `a − kl ..= a + ku`.
+    pub fn bandwidth(&self) -> (usize, usize) {
+        self.k.bandwidth()
     }
-}
 
-/// One row of [`Accelerations`].
-pub struct Row<'a> {
-    /// The row's first column in the band (`a − kl`, wrapping below zero),
-    /// the band's width, and where that column's entry would be stored.
-    first: usize,
-    width: usize,
-    start: usize,
-    stride: usize,
-    k: &'a mut [f64],
-    c: &'a mut [f64],
-}
-
-impl Row<'_> {
-    /// Adds `dk` to `K_ab` and `dc` to `C_ab`; `b` must lie in the band.
-    #[inline]
-    pub fn add(&mut self, b: usize, dk: f64, dc: f64) {
-        let t = b.wrapping_sub(self.first);
-        assert!(t < self.width, "column {b} outside the band");
-        let i = self.start.wrapping_add(t * self.stride);
-        self.k[i] += dk;
-        self.c[i] += dc;
+    /// Writes row `a` of `K` and `C`: `k[t]`, `c[t]` are the entries of
+    /// column `a − below + t`. The window covers the row's band (columns
+    /// outside the matrix, which must be zero, are dropped, as are window
+    /// entries beyond the band, which must be zero too). Every row is written
+    /// once and whole: nothing clears the band first.
+    #[inline(always)]
+    pub fn write_row(&mut self, a: usize, below: usize, k: &[f64], c: &[f64]) {
+        let ((kl, ku), m) = (self.k.bandwidth(), self.k.dim());
+        let (first, last) = (a.saturating_sub(kl), (a + ku).min(m - 1));
+        assert!(a < m && a <= first + below && last + below < a + k.len(), "row {a} of {m}");
+        assert_eq!(k.len(), c.len(), "windows of K and C");
+        // Row a's entries lie a column apart: ld − 1 apart in the storage.
+        let (start, stride, columns) = (self.k.index(a, first), 2 * kl + ku, last - first + 1);
+        let from = first + below - a;
+        let (k, c) = (&k[from..from + columns], &c[from..from + columns]);
+        let end = start + (columns - 1) * stride + 1;
+        let (ks, cs) = (&mut self.k.data[start..end], &mut self.c.data[start..end]);
+        for t in 0..columns {
+            (ks[t * stride], cs[t * stride]) = (k[t], c[t]);
+        }
     }
 }
 
