@@ -24,6 +24,9 @@ use crate::banded::{Banded, Singular};
 pub struct SecondOrder {
     pos: Vec<usize>,
     vel: Vec<usize>,
+    /// The pairs as runs of the state vector ([`Run`]): the solve's gathers
+    /// and scatters follow them instead of the index lists.
+    runs: Vec<Run>,
     /// `K` and `C`, in the layout of `s` (their fill-in rows zero).
     k: Banded,
     c: Banded,
@@ -48,7 +51,8 @@ impl SecondOrder {
         let (kl, ku) = s.bandwidth();
         let (k, c, q, r) = (s.clone(), s.clone(), vec![0.0; m + kl + ku], vec![0.0; m]);
         let window = vec![0.0; 2 * (kl + ku + 1)];
-        Self { pos, vel, k, c, s, alpha: 0.0, q, r, window }
+        let runs = runs(&pos, &vel);
+        Self { pos, vel, runs, k, c, s, alpha: 0.0, q, r, window }
     }
 
     /// The reduction for `sys` when every state is a position or the
@@ -117,6 +121,41 @@ impl SecondOrder {
     }
 }
 
+/// Consecutive pairs whose states lie together in the state vector.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Run {
+    /// Pairs `first ..` in `count` blocks `[q_a, q_{a+1}, v_a, v_{a+1}]` of
+    /// the states from `at` on (the model's masses, `[x, y, ẋ, ẏ]`).
+    Blocks { first: usize, at: usize, count: usize },
+    /// Pair `a` alone, through the index lists.
+    Single(usize),
+}
+
+/// The pairs of `pos`, `vel` as [`Run`]s, in order.
+fn runs(pos: &[usize], vel: &[usize]) -> Vec<Run> {
+    let is_block = |a: usize| {
+        a + 1 < pos.len()
+            && pos[a + 1] == pos[a] + 1
+            && vel[a] == pos[a] + 2
+            && vel[a + 1] == pos[a] + 3
+    };
+    let mut out = Vec::new();
+    let mut a = 0;
+    while a < pos.len() {
+        if !is_block(a) {
+            out.push(Run::Single(a));
+            a += 1;
+            continue;
+        }
+        let (first, at) = (a, pos[a]);
+        while is_block(a) && pos[a] == at + 2 * (a - first) {
+            a += 2;
+        }
+        out.push(Run::Blocks { first, at, count: (a - first) / 2 });
+    }
+    out
+}
+
 /// The accelerations' Jacobians `K = ∂v̇/∂q` and `C = ∂v̇/∂v` of a
 /// [`SecondOrder`] system, written row by row: row `a` is the acceleration
 /// of pair `a`, column `b` the position (for `K`) or velocity (for `C`) of
@@ -179,8 +218,16 @@ crate::simd::multiversion! {
 fn reduced_solve(so: &mut SecondOrder, b: &mut [f64]) {
     let (m, alpha) = (so.pos.len(), so.alpha);
     let (kl, ku) = so.k.bandwidth();
-    for (q, &p) in so.q[kl..kl + m].iter_mut().zip(&so.pos) {
-        *q = b[p];
+    for run in &so.runs {
+        match *run {
+            Run::Blocks { first, at, count } => {
+                let q = so.q[kl + first..kl + first + 2 * count].chunks_exact_mut(2);
+                for (q, b) in q.zip(b[at..at + 4 * count].chunks_exact(4)) {
+                    (q[0], q[1]) = (b[0], b[1]);
+                }
+            }
+            Run::Single(a) => so.q[kl + a] = b[so.pos[a]],
+        }
     }
     // K b_q row by row (independent sums), entries from K's band storage.
     let r = &mut so.r[..m];
@@ -188,14 +235,34 @@ fn reduced_solve(so: &mut SecondOrder, b: &mut [f64]) {
         (3, 3) => rows_times::<3, 3, 7, 10, 55>(&so.k, &so.q, r),
         _ => r.iter_mut().enumerate().for_each(|(a, r)| *r = row_times(&so.k, &so.q, a)),
     }
-    for (r, &v) in r.iter_mut().zip(&so.vel) {
-        *r = alpha.mul_add(b[v], *r);
+    for run in &so.runs {
+        match *run {
+            Run::Blocks { first, at, count } => {
+                let r = r[first..first + 2 * count].chunks_exact_mut(2);
+                for (r, b) in r.zip(b[at..at + 4 * count].chunks_exact(4)) {
+                    (r[0], r[1]) = (alpha.mul_add(b[2], r[0]), alpha.mul_add(b[3], r[1]));
+                }
+            }
+            Run::Single(a) => r[a] = alpha.mul_add(b[so.vel[a]], r[a]),
+        }
     }
     so.s.solve(r);
     let inv = 1.0 / alpha;
-    for ((&p, &v), &dv) in so.pos.iter().zip(&so.vel).zip(&*r) {
-        b[p] = (b[p] + dv) * inv;
-        b[v] = dv;
+    for run in &so.runs {
+        match *run {
+            Run::Blocks { first, at, count } => {
+                let dv = r[first..first + 2 * count].chunks_exact(2);
+                for (dv, b) in dv.zip(b[at..at + 4 * count].chunks_exact_mut(4)) {
+                    (b[0], b[1]) = ((b[0] + dv[0]) * inv, (b[1] + dv[1]) * inv);
+                    (b[2], b[3]) = (dv[0], dv[1]);
+                }
+            }
+            Run::Single(a) => {
+                let (p, v, dv) = (so.pos[a], so.vel[a], r[a]);
+                b[p] = (b[p] + dv) * inv;
+                b[v] = dv;
+            }
+        }
     }
 }
 }
@@ -271,6 +338,32 @@ mod tests {
             }
         }
         j
+    }
+
+    #[test]
+    fn the_model_layout_is_two_runs_of_blocks_around_the_pendulum() {
+        // Masses [x, y, ẋ, ẏ] × 3, [φ, ω], masses × 2; then pairs interleaved.
+        let mut pairs: Vec<(usize, usize)> = Vec::new();
+        for m in 0..3 {
+            pairs.extend([(4 * m, 4 * m + 2), (4 * m + 1, 4 * m + 3)]);
+        }
+        pairs.push((12, 13));
+        for m in 0..2 {
+            pairs.extend([(14 + 4 * m, 16 + 4 * m), (15 + 4 * m, 17 + 4 * m)]);
+        }
+        let (pos, vel): (Vec<_>, Vec<_>) = pairs.into_iter().unzip();
+        let want = [
+            Run::Blocks { first: 0, at: 0, count: 3 },
+            Run::Single(6),
+            Run::Blocks { first: 7, at: 14, count: 2 },
+        ];
+        assert_eq!(runs(&pos, &vel), want);
+        assert_eq!(runs(&[0, 2, 4], &[1, 3, 5]), [Run::Single(0), Run::Single(1), Run::Single(2)]);
+        // Blocks that do not follow each other in the states are runs of their own.
+        assert_eq!(
+            runs(&[0, 1, 8, 9], &[2, 3, 10, 11]),
+            [Run::Blocks { first: 0, at: 0, count: 1 }, Run::Blocks { first: 2, at: 8, count: 1 }]
+        );
     }
 
     #[test]
