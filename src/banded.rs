@@ -252,11 +252,19 @@ impl Banded {
                 }
             }
         }
-        // Scale U's off-diagonal columns by 1/U_jj for the solve.
-        for j in 1..n {
+        // Scale U's off-diagonal columns by 1/U_jj for the solve (whole
+        // columns of the (3, 3) band as fixed windows).
+        let scale = |a: &mut [f64], j: usize, inv: f64| {
             let col = j * ld + kv;
-            let inv = self.inv_diag[j];
-            a[col - j.min(kv)..col].iter_mut().for_each(|u| *u *= inv);
+            if kv == 6 && j >= 6 {
+                let u: &mut [f64; 6] = (&mut a[col - 6..col]).try_into().unwrap();
+                u.iter_mut().for_each(|u| *u *= inv);
+            } else {
+                a[col - j.min(kv)..col].iter_mut().for_each(|u| *u *= inv);
+            }
+        };
+        for j in 1..n {
+            scale(a, j, self.inv_diag[j]);
         }
         Ok(())
     }
