@@ -121,20 +121,23 @@ mod tests {
 
     #[test]
     fn explicit_and_stiff_methods_agree_on_the_default_case() {
-        // 1 s of the default case at tol 1e-7: the two methods' differences
-        // in φ stay within a few 1e-7 rad (measured 6e-8).
-        let p = Parameters::default();
-        let exc = Excitation { x0: p.x0, f: p.f, ..Default::default() };
-        let mut sims =
-            [Method::Explicit, Method::Stiff].map(|m| Simulation::new(&p, exc, 1e-7, 0.0, m));
-        let pend = 4 * p.n_masses;
-        let mut worst: f64 = 0.0;
-        for i in 1..=100 {
-            for sim in &mut sims {
-                sim.advance(i as f64 * 0.01).unwrap();
+        // 1 s of the default case at tol 1e-7, and of the massless model and
+        // the shortest chains (the reduced bands (0, 0), (2, 2), (3, 3)): the
+        // two methods' differences in φ stay within a few 1e-7 rad.
+        for n in [0, 1, 2, 10] {
+            let p = Parameters { n_masses: n, ..Parameters::default() };
+            let exc = Excitation { x0: p.x0, f: p.f, ..Default::default() };
+            let mut sims =
+                [Method::Explicit, Method::Stiff].map(|m| Simulation::new(&p, exc, 1e-7, 0.0, m));
+            let pend = 4 * p.n_masses;
+            let mut worst: f64 = 0.0;
+            for i in 1..=100 {
+                for sim in &mut sims {
+                    sim.advance(i as f64 * 0.01).unwrap();
+                }
+                worst = worst.max((sims[0].state()[pend] - sims[1].state()[pend]).abs());
             }
-            worst = worst.max((sims[0].state()[pend] - sims[1].state()[pend]).abs());
+            assert!(worst < 1e-6, "n {n}: max |Δφ| = {worst}");
         }
-        assert!(worst < 1e-6, "max |Δφ| = {worst}");
     }
 }

@@ -273,8 +273,9 @@ fn reduced_solve(so: &mut SecondOrder, b: &mut [f64]) {
 fn row_times(k: &Banded, q: &[f64], a: usize) -> f64 {
     let ((kl, ku), m) = (k.bandwidth(), k.dim());
     let (first, last) = (a.saturating_sub(kl), (a + ku).min(m - 1));
-    let entries = k.data[k.index(a, first)..].iter().step_by(2 * kl + ku);
-    entries.zip(&q[first + kl..=last + kl]).fold(0.0, |sum, (k, q)| k.mul_add(*q, sum))
+    let (start, stride) = (k.index(a, first), 2 * kl + ku);
+    let q = &q[first + kl..=last + kl];
+    (0..q.len()).fold(0.0, |sum, t| k.data[start + t * stride].mul_add(q[t], sum))
 }
 
 /// `r = K q` for `K` of band `(KL, KU)` (width `W`, leading dimension `LD`)
