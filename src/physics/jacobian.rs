@@ -46,10 +46,11 @@
 //! `q(t)`: `∂F_n/∂t = G_r q̇ + G_w q̈`, with the anchor acceleration `q̈` from
 //! a central difference of the anchor velocities of [`Excitation::anchors`].
 
+use super::chain::sin_cos;
 use super::excitation::Excitation;
 use super::fibre::{Element, FibreLaw, Vec2};
 use super::model::Model;
-use super::pendulum::{attachment, moment};
+use super::pendulum::{attachment, attachment_at, moment};
 use crate::solver::Accelerations;
 
 /// A 2×2 matrix, row-major.
@@ -146,8 +147,9 @@ impl Model {
         let (n, lay, inv_m) = (self.layout.n, self.layout, self.inv_mass);
         let pend = lay.pendulum();
         let (phi, omega) = (y[pend], y[pend + 1]);
-        let (d, dd) = attachment(self.p.d, phi, omega);
-        let (s, c) = phi.sin_cos();
+        // The kernel's sin/cos of φ (as D's in the right-hand side), once.
+        let (s, c) = sin_cos(phi);
+        let (d, dd) = attachment_at(self.p.d, (s, c), omega);
         let d_phi = [self.p.d * c, -self.p.d * s];
         let p0 = lay.pair_of(pend);
         // The pendulum's row: (∂/∂φ, ∂/∂ω) of I_A φ̈, then per fibre the

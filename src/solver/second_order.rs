@@ -166,11 +166,6 @@ pub struct Accelerations<'a> {
 }
 
 impl Accelerations<'_> {
-    /// `(kl, ku)`: row `a` has the columns `a − kl ..= a + ku`.
-    pub fn bandwidth(&self) -> (usize, usize) {
-        self.k.bandwidth()
-    }
-
     /// Writes row `a` of `K` and `C`: `k[t]`, `c[t]` are the entries of
     /// column `a − below + t`. The window covers the row's band (columns
     /// outside the matrix, which must be zero, are dropped, as are window
