@@ -20,6 +20,7 @@
 #![deny(unsafe_op_in_unsafe_fn)]
 
 pub mod banded;
+pub mod bordered;
 pub mod instance;
 pub mod model_description;
 /// What the unknowns of `ModelStructure` depend on (`fibre-pendulum-structure`, the crate the

@@ -117,6 +117,12 @@ impl Model {
         }
     }
 
+    /// The pendulum's pair: the fibres' masses couple to each other only
+    /// through it (fibre 1's pairs lie before it, fibre 2's after).
+    pub fn reduced_border(&self) -> usize {
+        self.layout.pair_of(self.layout.pendulum())
+    }
+
     /// The velocity state of position state `i` (`f_i = y_v`), `None` for
     /// velocities: `[x, y] → [ẋ, ẏ]` of each mass, `φ → ω`.
     pub fn velocity_of(&self, i: usize) -> Option<usize> {
@@ -386,18 +392,31 @@ mod tests {
         let len = y.len();
         let (pos, vel): (Vec<_>, Vec<_>) =
             (0..len).filter_map(|i| Some((i, m.velocity_of(i)?))).unzip();
-        let mut so = SecondOrder::new(pos.clone(), vel.clone(), m.reduced_bandwidth());
+        let band = m.reduced_bandwidth();
+        let mut so = SecondOrder::new(pos.clone(), vel.clone(), band);
+        // The two fibres' chains in lanes, where the layout allows (n >= 2).
+        let mut lanes = SecondOrder::bordered(pos.clone(), vel.clone(), band, m.reduced_border());
+        assert_eq!(lanes.is_some(), m.layout.n >= 2, "the bordered layout from two masses on");
         // Written first at another state, on other branches: every row must
         // be written again, nothing left over from the first.
         let other: Vec<f64> = y.iter().map(|v| 1.1 * v + 0.01).collect();
         let flipped: Vec<bool> = taut.iter().map(|b| !b).collect();
-        m.accelerations(exc, t, &other, &flipped, &mut so.accelerations());
-        m.accelerations(exc, t, y, taut, &mut so.accelerations());
+        for so in std::iter::once(&mut so).chain(lanes.as_mut()) {
+            m.accelerations(exc, t, &other, &flipped, &mut so.accelerations());
+            m.accelerations(exc, t, y, taut, &mut so.accelerations());
+        }
         let mut full = vec![vec![0.0; len]; len];
         for (a, (&qa, &va)) in pos.iter().zip(&vel).enumerate() {
             full[qa][va] = 1.0;
             for (b, (&qb, &vb)) in pos.iter().zip(&vel).enumerate() {
                 (full[va][qb], full[va][vb]) = so.entries(a, b);
+                if let Some(lanes) = &lanes {
+                    assert_eq!(
+                        lanes.entries(a, b),
+                        so.entries(a, b),
+                        "K, C ({a}, {b}) in the lanes"
+                    );
+                }
             }
         }
         full

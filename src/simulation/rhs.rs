@@ -60,6 +60,10 @@ impl OdeSystem for Rhs<'_> {
         Some(self.model.reduced_bandwidth())
     }
 
+    fn reduced_border(&self) -> Option<usize> {
+        Some(self.model.reduced_border())
+    }
+
     fn accelerations(&self, t: f64, y: &[f64], acc: &mut Accelerations) -> bool {
         self.model.accelerations(self.excitation, t, y, self.taut, acc);
         true

@@ -69,6 +69,14 @@ pub trait OdeSystem {
         None
     }
 
+    /// For a system with [`Self::reduced_bandwidth`]: `Some(c)` when the
+    /// pairs before `c` and those after it couple only through pair `c`
+    /// (`∂v̇_a/∂(q_b, v_b) = 0` for `a < c < b` and `b < c < a`), two chains
+    /// and their border, which the solver then factorises side by side.
+    fn reduced_border(&self) -> Option<usize> {
+        None
+    }
+
     /// For a system with [`Self::reduced_bandwidth`]: writes every row of
     /// the accelerations' Jacobians `K = ∂v̇/∂q`, `C = ∂v̇/∂v` at `(t, y)`
     /// into `acc`. Returns `false` when the system does not provide them

@@ -3,6 +3,7 @@
 
 use super::OdeSystem;
 use crate::banded::{Banded, Singular};
+use crate::bordered::{BorderedPair, KL, LD};
 
 /// Solves `(αI − J) x = b` when the system is a first-order form of a
 /// second-order one: states pair up as positions `q_a` and velocities `v_a`
@@ -24,20 +25,47 @@ use crate::banded::{Banded, Singular};
 pub struct SecondOrder {
     pos: Vec<usize>,
     vel: Vec<usize>,
-    /// The pairs as runs of the state vector ([`Run`]): the solve's gathers
-    /// and scatters follow them instead of the index lists.
-    runs: Vec<Run>,
-    /// `K` and `C`, in the layout of `s` (their fill-in rows zero).
-    k: Banded,
-    c: Banded,
-    /// `α² I − α C − K`, factorised.
-    s: Banded,
+    /// `K`, `C` and the reduced matrix in one of two layouts.
+    matrices: Matrices,
     alpha: f64,
-    /// `b_q` with `kl` zeros before and `ku` after; the reduced right-hand side.
-    q: Vec<f64>,
-    r: Vec<f64>,
     /// A row of `K` and one of `C` for [`Self::gather`].
     window: Vec<f64>,
+}
+
+/// `K`, `C` and `α² I − α C − K` (factorised), with the solve's vectors.
+#[derive(Clone, Debug, PartialEq)]
+enum Matrices {
+    /// One band matrix of all pairs.
+    Band {
+        /// The pairs as runs of the state vector ([`Run`]): the solve's
+        /// gathers and scatters follow them instead of the index lists.
+        runs: Vec<Run>,
+        /// `K` and `C`, in the layout of `s` (their fill-in rows zero).
+        k: Banded,
+        c: Banded,
+        s: Banded,
+        /// `b_q` with `kl` zeros before and `ku` after; the reduced right-hand side.
+        q: Vec<f64>,
+        r: Vec<f64>,
+    },
+    /// Pairs `0..border` and `border + 1..` coupled only through pair
+    /// `border`, each chain one run of blocks ([`Run::Blocks`]), the two in the
+    /// lanes of a [`BorderedPair`]: chain row `j` is pair `j` in lane 0 and
+    /// pair `2·border − j` in lane 1 (both chains run towards the border),
+    /// row `border` the border.
+    Bordered {
+        border: usize,
+        /// Where the two chains' blocks `[q_a, q_{a+1}, v_a, v_{a+1}]` start
+        /// in the state vector.
+        blocks: [usize; 2],
+        k: BorderedPair,
+        c: BorderedPair,
+        s: BorderedPair,
+        /// `b_q` in the lanes with `KL` zeros before and `KU` after; the
+        /// reduced right-hand side.
+        q: Vec<[f64; 2]>,
+        r: Vec<[f64; 2]>,
+    },
 }
 
 impl SecondOrder {
@@ -52,7 +80,47 @@ impl SecondOrder {
         let (k, c, q, r) = (s.clone(), s.clone(), vec![0.0; m + kl + ku], vec![0.0; m]);
         let window = vec![0.0; 2 * (kl + ku + 1)];
         let runs = runs(&pos, &vel);
-        Self { pos, vel, runs, k, c, s, alpha: 0.0, q, r, window }
+        let matrices = Matrices::Band { runs, k, c, s, q, r };
+        Self { pos, vel, matrices, alpha: 0.0, window }
+    }
+
+    /// [`Self::new`] for pairs `0..border` and `border + 1..` that couple
+    /// only through pair `border` ([`OdeSystem::reduced_border`]): the two
+    /// chains factorised and solved side by side ([`BorderedPair`]) where
+    /// the band is `(3, 3)` and the chains are runs of blocks
+    /// `[q_a, q_{a+1}, v_a, v_{a+1}]` of one length (the fibre model's
+    /// masses); `None` otherwise.
+    pub fn bordered(
+        pos: Vec<usize>,
+        vel: Vec<usize>,
+        band: (usize, usize),
+        border: usize,
+    ) -> Option<Self> {
+        let (m, c) = (pos.len(), border);
+        if band != (3, 3) || m != 2 * c + 1 || c == 0 || c % 2 != 0 {
+            return None;
+        }
+        let blocks = match runs(&pos, &vel)[..] {
+            [Run::Blocks { first: 0, at: one, count: n1 }, Run::Single(b), Run::Blocks { first, at: two, count: n2 }]
+                if b == c && first == c + 1 && 2 * n1 == c && 2 * n2 == c && one + 2 * c <= two =>
+            {
+                [one, two]
+            }
+            _ => return None,
+        };
+        let mut so = Self::new(pos, vel, band);
+        let pair = BorderedPair::new(c);
+        let (q, r) = (vec![[0.0; 2]; c + 7], vec![[0.0; 2]; c + 1]);
+        so.matrices = Matrices::Bordered {
+            border: c,
+            blocks,
+            k: pair.clone(),
+            c: pair.clone(),
+            s: pair,
+            q,
+            r,
+        };
+        Some(so)
     }
 
     /// The reduction for `sys` when every state is a position or the
@@ -72,32 +140,58 @@ impl SecondOrder {
                 vel.push(v);
             }
         }
-        (2 * pos.len() == dim && pos.iter().all(|&p| !is_vel[p])).then(|| Self::new(pos, vel, band))
+        if 2 * pos.len() != dim || pos.iter().any(|&p| is_vel[p]) {
+            return None;
+        }
+        let border =
+            sys.reduced_border().and_then(|c| Self::bordered(pos.clone(), vel.clone(), band, c));
+        Some(border.unwrap_or_else(|| Self::new(pos, vel, band)))
     }
 
     /// `(kl, ku)` of the reduced matrix.
     pub fn bandwidth(&self) -> (usize, usize) {
-        self.s.bandwidth()
+        match &self.matrices {
+            Matrices::Band { s, .. } => s.bandwidth(),
+            Matrices::Bordered { .. } => (3, 3),
+        }
+    }
+
+    /// Whether the chains are solved side by side ([`Self::bordered`]).
+    pub fn is_bordered(&self) -> bool {
+        matches!(self.matrices, Matrices::Bordered { .. })
     }
 
     /// `K` and `C` for the system to write ([`OdeSystem::accelerations`]).
     pub fn accelerations(&mut self) -> Accelerations<'_> {
-        Accelerations { k: &mut self.k, c: &mut self.c }
+        match &mut self.matrices {
+            Matrices::Band { k, c, .. } => Accelerations { to: Target::Band { k, c } },
+            Matrices::Bordered { border, k, c, .. } => {
+                Accelerations { to: Target::Bordered { k, c, border: *border } }
+            }
+        }
     }
 
     /// `(K_ab, C_ab)` as last written.
     #[cfg(test)]
     pub(crate) fn entries(&self, a: usize, b: usize) -> (f64, f64) {
-        (self.k.get(a, b), self.c.get(a, b))
+        match &self.matrices {
+            Matrices::Band { k, c, .. } => (k.get(a, b), c.get(a, b)),
+            Matrices::Bordered { border, k, c, .. } => match lane_entry(*border, a, b) {
+                Some((i, j, l)) => (k.get(i, j, l), c.get(i, j, l)),
+                None => (0.0, 0.0),
+            },
+        }
     }
 
     /// `K` and `C` from the full Jacobian `jac` of the system (entries
     /// outside the reduced band are dropped: the system declared them zero).
     pub fn gather(&mut self, jac: &Banded) {
-        let (kl, ku) = self.s.bandwidth();
-        let Self { pos, vel, k, c, window, .. } = self;
+        let (kl, ku) = self.bandwidth();
+        // Taken out for the loop and put back (no allocation).
+        let (pos, vel) = (std::mem::take(&mut self.pos), std::mem::take(&mut self.vel));
+        let mut window = std::mem::take(&mut self.window);
         let (wk, wc) = window.split_at_mut(kl + ku + 1);
-        let mut acc = Accelerations { k, c };
+        let mut acc = self.accelerations();
         for (a, &va) in vel.iter().enumerate() {
             for (t, (wk, wc)) in wk.iter_mut().zip(wc.iter_mut()).enumerate() {
                 let b = (a + t).wrapping_sub(kl);
@@ -107,6 +201,7 @@ impl SecondOrder {
             }
             acc.write_row(a, kl, wk, wc);
         }
+        (self.pos, self.vel, self.window) = (pos, vel, window);
     }
 
     /// Forms and factorises `α² I − α C − K` (`α > 0`), the reduced matrix of
@@ -161,8 +256,13 @@ fn runs(pos: &[usize], vel: &[usize]) -> Vec<Run> {
 /// of pair `a`, column `b` the position (for `K`) or velocity (for `C`) of
 /// pair `b`.
 pub struct Accelerations<'a> {
-    k: &'a mut Banded,
-    c: &'a mut Banded,
+    to: Target<'a>,
+}
+
+/// The layout [`Accelerations`] writes into.
+enum Target<'a> {
+    Band { k: &'a mut Banded, c: &'a mut Banded },
+    Bordered { k: &'a mut BorderedPair, c: &'a mut BorderedPair, border: usize },
 }
 
 impl Accelerations<'_> {
@@ -173,19 +273,89 @@ impl Accelerations<'_> {
     /// once and whole: nothing clears the band first.
     #[inline(always)]
     pub fn write_row(&mut self, a: usize, below: usize, k: &[f64], c: &[f64]) {
-        let ((kl, ku), m) = (self.k.bandwidth(), self.k.dim());
-        let (first, last) = (a.saturating_sub(kl), (a + ku).min(m - 1));
-        assert!(a < m && a <= first + below && last + below < a + k.len(), "row {a} of {m}");
         assert_eq!(k.len(), c.len(), "windows of K and C");
-        // Row a's entries lie a column apart: ld − 1 apart in the storage.
-        let (start, stride, columns) = (self.k.index(a, first), 2 * kl + ku, last - first + 1);
-        let from = first + below - a;
-        let (k, c) = (&k[from..from + columns], &c[from..from + columns]);
-        let end = start + (columns - 1) * stride + 1;
-        let (ks, cs) = (&mut self.k.data[start..end], &mut self.c.data[start..end]);
-        for t in 0..columns {
-            (ks[t * stride], cs[t * stride]) = (k[t], c[t]);
+        match &mut self.to {
+            Target::Band { k: kb, c: cb } => write_band_row(kb, cb, a, below, k, c),
+            Target::Bordered { k: kp, c: cp, border } => {
+                write_bordered_row(kp, cp, *border, a, below, k, c)
+            }
         }
+    }
+}
+
+/// [`Accelerations::write_row`] into one band matrix.
+#[inline(always)]
+fn write_band_row(kb: &mut Banded, cb: &mut Banded, a: usize, below: usize, k: &[f64], c: &[f64]) {
+    let ((kl, ku), m) = (kb.bandwidth(), kb.dim());
+    let (first, last) = (a.saturating_sub(kl), (a + ku).min(m - 1));
+    assert!(a < m && a <= first + below && last + below < a + k.len(), "row {a} of {m}");
+    // Row a's entries lie a column apart: ld − 1 apart in the storage.
+    let (start, stride, columns) = (kb.index(a, first), 2 * kl + ku, last - first + 1);
+    let from = first + below - a;
+    let (k, c) = (&k[from..from + columns], &c[from..from + columns]);
+    let end = start + (columns - 1) * stride + 1;
+    let (ks, cs) = (&mut kb.data[start..end], &mut cb.data[start..end]);
+    for t in 0..columns {
+        (ks[t * stride], cs[t * stride]) = (k[t], c[t]);
+    }
+}
+
+/// Where pair `a`'s row and pair `b`'s column meet in a [`BorderedPair`]
+/// with border `border`: `(row, column, lane)`, `None` where the chains do
+/// not couple (no storage).
+#[cfg(test)]
+fn lane_entry(border: usize, a: usize, b: usize) -> Option<(usize, usize, usize)> {
+    let c = border;
+    // Lane 0 holds pairs 0..=c in order, lane 1 pairs 2c..=c reversed; the
+    // border's diagonal is lane 0's.
+    if a <= c && b <= c {
+        Some((a, b, 0))
+    } else if a >= c && b >= c {
+        Some((2 * c - a, 2 * c - b, 1))
+    } else {
+        None
+    }
+}
+
+/// [`Accelerations::write_row`] into the lanes of a [`BorderedPair`]: a
+/// chain's row into its lane; the border's row split, its columns of chain A
+/// and its diagonal into lane 0, those of chain B into lane 1 (whose
+/// diagonal is zero: the lanes' rows sum to the border's).
+#[inline(always)]
+fn write_bordered_row(
+    kp: &mut BorderedPair,
+    cp: &mut BorderedPair,
+    border: usize,
+    a: usize,
+    below: usize,
+    k: &[f64],
+    c: &[f64],
+) {
+    let (m, mid) = (2 * border + 1, border);
+    let (first, last) = (a.saturating_sub(3), (a + 3).min(m - 1));
+    assert!(a < m && a <= first + below && last + below < a + k.len(), "row {a} of {m}");
+    // A chain's row into its lane, its entries LD − 1 apart in the storage
+    // (lane 1 reversed: the window's columns run backwards there); the
+    // border's into both.
+    let stride = LD - 1;
+    if a <= mid {
+        let (start, from) = (kp.index(a, first), first + below - a);
+        for t in 0..=last.min(mid) - first {
+            let at = start + t * stride;
+            (kp.data[at][0], cp.data[at][0]) = (k[from + t], c[from + t]);
+        }
+    }
+    if a >= mid {
+        let lo = first.max(mid);
+        let (start, from) = (kp.index(2 * mid - a, 2 * mid - last), last + below - a);
+        for t in 0..=last - lo {
+            let at = start + t * stride;
+            (kp.data[at][1], cp.data[at][1]) = (k[from - t], c[from - t]);
+        }
+    }
+    if a == mid {
+        let at = kp.index(mid, mid);
+        (kp.data[at][1], cp.data[at][1]) = (0.0, 0.0);
     }
 }
 
@@ -193,44 +363,86 @@ crate::simd::multiversion! {
 /// [`SecondOrder::factor`] in the versions of [`crate::simd`].
 fn reduced_factor(so: &mut SecondOrder, alpha: f64) -> Result<(), Singular> {
     so.alpha = alpha;
-    let m = so.pos.len();
     let a2 = alpha * alpha;
     // K, C and the matrix share one layout: entry by entry, the fill-in rows
     // of the LU zero in K and C and so in it.
-    for ((s, k), c) in so.s.data.iter_mut().zip(&so.k.data).zip(&so.c.data) {
-        *s = -alpha * c - k;
+    match &mut so.matrices {
+        Matrices::Band { k, c, s, .. } => {
+            for ((s, k), c) in s.data.iter_mut().zip(&k.data).zip(&c.data) {
+                *s = -alpha * c - k;
+            }
+            for a in 0..s.dim() {
+                let i = s.index(a, a);
+                s.data[i] += a2;
+            }
+            s.lu_factor()
+        }
+        Matrices::Bordered { border, k, c, s, .. } => {
+            for ((s, k), c) in s.data.iter_mut().zip(&k.data).zip(&c.data) {
+                *s = [-alpha * c[0] - k[0], -alpha * c[1] - k[1]];
+            }
+            for j in 0..*border {
+                let i = s.index(j, j);
+                s.data[i] = [s.data[i][0] + a2, s.data[i][1] + a2];
+            }
+            // The border's α² once, in lane 0 (the lanes' rows sum to it).
+            let i = s.index(*border, *border);
+            s.data[i][0] += a2;
+            s.factor()
+        }
     }
-    for a in 0..m {
-        let i = so.s.index(a, a);
-        so.s.data[i] += a2;
-    }
-    so.s.lu_factor()
 }
 }
 
 crate::simd::multiversion! {
 /// [`SecondOrder::solve`] in the versions of [`crate::simd`].
 fn reduced_solve(so: &mut SecondOrder, b: &mut [f64]) {
-    let (m, alpha) = (so.pos.len(), so.alpha);
-    let (kl, ku) = so.k.bandwidth();
-    for run in &so.runs {
+    let SecondOrder { pos, vel, alpha, matrices, .. } = so;
+    let (pos, vel, alpha) = (&pos[..], &vel[..], *alpha);
+    match matrices {
+        Matrices::Band { runs, k, s, q, r, .. } => band_solve(runs, k, s, q, r, pos, vel, alpha, b),
+        Matrices::Bordered { border, blocks, k, s, q, r, .. } => {
+            let c = *border;
+            bordered_solve(c, *blocks, k, s, q, r, (pos[c], vel[c]), alpha, b)
+        }
+    }
+}
+}
+
+/// [`reduced_solve`] with [`Matrices::Band`].
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn band_solve(
+    runs: &[Run],
+    k: &Banded,
+    s: &Banded,
+    q: &mut [f64],
+    r: &mut [f64],
+    pos: &[usize],
+    vel: &[usize],
+    alpha: f64,
+    b: &mut [f64],
+) {
+    let m = pos.len();
+    let (kl, ku) = k.bandwidth();
+    for run in runs {
         match *run {
             Run::Blocks { first, at, count } => {
-                let q = so.q[kl + first..kl + first + 2 * count].chunks_exact_mut(2);
+                let q = q[kl + first..kl + first + 2 * count].chunks_exact_mut(2);
                 for (q, b) in q.zip(b[at..at + 4 * count].chunks_exact(4)) {
                     (q[0], q[1]) = (b[0], b[1]);
                 }
             }
-            Run::Single(a) => so.q[kl + a] = b[so.pos[a]],
+            Run::Single(a) => q[kl + a] = b[pos[a]],
         }
     }
     // K b_q row by row (independent sums), entries from K's band storage.
-    let r = &mut so.r[..m];
+    let r = &mut r[..m];
     match (kl, ku) {
-        (3, 3) => rows_times::<3, 3, 7, 10, 55>(&so.k, &so.q, r),
-        _ => r.iter_mut().enumerate().for_each(|(a, r)| *r = row_times(&so.k, &so.q, a)),
+        (3, 3) => rows_times::<3, 3, 7, 10, 55>(k, q, r),
+        _ => r.iter_mut().enumerate().for_each(|(a, r)| *r = row_times(k, q, a)),
     }
-    for run in &so.runs {
+    for run in runs {
         match *run {
             Run::Blocks { first, at, count } => {
                 let r = r[first..first + 2 * count].chunks_exact_mut(2);
@@ -238,12 +450,12 @@ fn reduced_solve(so: &mut SecondOrder, b: &mut [f64]) {
                     (r[0], r[1]) = (alpha.mul_add(b[2], r[0]), alpha.mul_add(b[3], r[1]));
                 }
             }
-            Run::Single(a) => r[a] = alpha.mul_add(b[so.vel[a]], r[a]),
+            Run::Single(a) => r[a] = alpha.mul_add(b[vel[a]], r[a]),
         }
     }
-    so.s.solve(r);
+    s.solve(r);
     let inv = 1.0 / alpha;
-    for run in &so.runs {
+    for run in runs {
         match *run {
             Run::Blocks { first, at, count } => {
                 let dv = r[first..first + 2 * count].chunks_exact(2);
@@ -253,13 +465,60 @@ fn reduced_solve(so: &mut SecondOrder, b: &mut [f64]) {
                 }
             }
             Run::Single(a) => {
-                let (p, v, dv) = (so.pos[a], so.vel[a], r[a]);
+                let (p, v, dv) = (pos[a], vel[a], r[a]);
                 b[p] = (b[p] + dv) * inv;
                 b[v] = dv;
             }
         }
     }
 }
+
+/// [`reduced_solve`] with [`Matrices::Bordered`]: the gathers, `K b_q` and
+/// the scatters in the lanes of the two chains (chain row `2i` and `2i + 1`
+/// are `x`, `y` of lane 0's block `i` and `y`, `x` of lane 1's block `c/2 −
+/// 1 − i`, the chain reversed), the border's row the sum of its two lanes.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn bordered_solve(
+    border: usize,
+    blocks: [usize; 2],
+    k: &BorderedPair,
+    s: &BorderedPair,
+    q: &mut [[f64; 2]],
+    r: &mut [[f64; 2]],
+    (p, v): (usize, usize),
+    alpha: f64,
+    b: &mut [f64],
+) {
+    let c = border;
+    let (one, two) = (&b[blocks[0]..blocks[0] + 2 * c], &b[blocks[1]..blocks[1] + 2 * c]);
+    let chains = || one.chunks_exact(4).zip(two.chunks_exact(4).rev());
+    for (q, (a, b)) in q[KL..KL + c].chunks_exact_mut(2).zip(chains()) {
+        (q[0], q[1]) = ([a[0], b[1]], [a[1], b[0]]);
+    }
+    q[KL + c] = [b[p]; 2];
+    let r = &mut r[..=c];
+    k.times(q, r);
+    for (r, (a, b)) in r[..c].chunks_exact_mut(2).zip(chains()) {
+        r[0] = [alpha.mul_add(a[2], r[0][0]), alpha.mul_add(b[3], r[0][1])];
+        r[1] = [alpha.mul_add(a[3], r[1][0]), alpha.mul_add(b[2], r[1][1])];
+    }
+    r[c] = [alpha.mul_add(b[v], r[c][0] + r[c][1]), 0.0];
+    s.solve(r);
+    let inv = 1.0 / alpha;
+    let dv_border = r[c][0];
+    let (lo, hi) = b.split_at_mut(blocks[1]);
+    let (one, two) = (&mut lo[blocks[0]..blocks[0] + 2 * c], &mut hi[..2 * c]);
+    for (dv, (a, b)) in
+        r[..c].chunks_exact(2).zip(one.chunks_exact_mut(4).zip(two.chunks_exact_mut(4).rev()))
+    {
+        (a[0], a[1]) = ((a[0] + dv[0][0]) * inv, (a[1] + dv[1][0]) * inv);
+        (a[2], a[3]) = (dv[0][0], dv[1][0]);
+        (b[1], b[0]) = ((b[1] + dv[0][1]) * inv, (b[0] + dv[1][1]) * inv);
+        (b[3], b[2]) = (dv[0][1], dv[1][1]);
+    }
+    b[p] = (b[p] + dv_border) * inv;
+    b[v] = dv_border;
 }
 
 /// Row `a` of `K q`, `q` with `kl` zeros before: any band, any row. Row
@@ -360,6 +619,73 @@ mod tests {
             runs(&[0, 1, 8, 9], &[2, 3, 10, 11]),
             [Run::Blocks { first: 0, at: 0, count: 1 }, Run::Blocks { first: 2, at: 8, count: 1 }]
         );
+    }
+
+    /// The model's layout with `masses` masses a side: blocks `[x, y, ẋ, ẏ]`,
+    /// `[φ, ω]` in the middle; the pairs `(q, v)` in order.
+    fn model_pairs(masses: usize) -> Vec<(usize, usize)> {
+        let mut pairs = Vec::new();
+        for m in 0..masses {
+            pairs.extend([(4 * m, 4 * m + 2), (4 * m + 1, 4 * m + 3)]);
+        }
+        let pend = 4 * masses;
+        pairs.push((pend, pend + 1));
+        for m in 0..masses {
+            let at = pend + 2 + 4 * m;
+            pairs.extend([(at, at + 2), (at + 1, at + 3)]);
+        }
+        pairs
+    }
+
+    #[test]
+    fn bordered_chains_solve_as_the_full_matrix() {
+        let mut rng = Rng(11);
+        for masses in [2, 3, 10] {
+            let pairs = model_pairs(masses);
+            let (m, c) = (pairs.len(), 2 * masses);
+            let n = 2 * m;
+            // Random K and C within the (3, 3) band of the pairs, none
+            // across the border; the full Jacobian in a band that holds them.
+            let mut jac = Banded::new(n, 9, 9);
+            for (a, &(qa, va)) in pairs.iter().enumerate() {
+                jac.set(qa, va, 1.0);
+                for (b, &(qb, vb)) in pairs.iter().enumerate() {
+                    let across = (a < c && b > c) || (a > c && b < c);
+                    if a.abs_diff(b) <= 3 && !across {
+                        jac.set(va, qb, 1e3 * (rng.next() - 0.5));
+                        jac.set(va, vb, 1e3 * (rng.next() - 0.5));
+                    }
+                }
+            }
+            let (pos, vel): (Vec<_>, Vec<_>) = pairs.iter().copied().unzip();
+            let mut so = SecondOrder::bordered(pos, vel, (3, 3), c).expect("the model's layout");
+            assert!(so.is_bordered());
+            so.gather(&jac);
+            for alpha in [1e-2, 1.0, 30.0, 4e4] {
+                let mut full = Banded::new(n, 9, 9);
+                full.assign_shifted(&jac, -1.0, alpha);
+                full.lu_factor().unwrap();
+                so.factor(alpha).unwrap();
+                let b: Vec<f64> = (0..n).map(|_| rng.next()).collect();
+                let (mut x, mut y) = (b.clone(), b.clone());
+                full.solve(&mut x);
+                so.solve(&mut y);
+                let scale = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                for i in 0..n {
+                    assert!(
+                        (x[i] - y[i]).abs() < 1e-9 * scale,
+                        "{masses} masses, α {alpha}: x[{i}] {} vs {}",
+                        x[i],
+                        y[i]
+                    );
+                }
+            }
+        }
+        // Not of the form: chains of unequal length, another band.
+        let (pos, vel): (Vec<_>, Vec<_>) = model_pairs(3).into_iter().unzip();
+        assert!(SecondOrder::bordered(pos.clone(), vel.clone(), (3, 3), 5).is_none());
+        assert!(SecondOrder::bordered(pos.clone(), vel.clone(), (3, 3), 4).is_none());
+        assert!(SecondOrder::bordered(pos, vel, (4, 4), 6).is_none());
     }
 
     #[test]
