@@ -338,6 +338,23 @@ fn write_bordered_row(
     // (lane 1 reversed: the window's columns run backwards there); the
     // border's into both.
     let stride = LD - 1;
+    // A whole row of seven within one lane: one fixed window of the storage.
+    const SPAN: usize = 6 * (LD - 1) + 1;
+    let lane = if a >= 3 && a + 3 <= mid { Some(0) } else { None };
+    let lane = lane.or(if a >= mid + 3 && a + 3 < m { Some(1) } else { None });
+    if let (Some(l), 3, Some(kw), Some(cw)) =
+        (lane, below, k.first_chunk::<7>(), c.first_chunk::<7>())
+    {
+        let i = if l == 0 { a } else { 2 * mid - a };
+        let start = kp.index(i, i - 3);
+        let ks: &mut [[f64; 2]; SPAN] = (&mut kp.data[start..start + SPAN]).try_into().unwrap();
+        let cs: &mut [[f64; 2]; SPAN] = (&mut cp.data[start..start + SPAN]).try_into().unwrap();
+        for t in 0..7 {
+            let from = if l == 0 { t } else { 6 - t };
+            (ks[t * stride][l], cs[t * stride][l]) = (kw[from], cw[from]);
+        }
+        return;
+    }
     if a <= mid {
         let (start, from) = (kp.index(a, first), first + below - a);
         for t in 0..=last.min(mid) - first {
