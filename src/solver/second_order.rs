@@ -349,9 +349,14 @@ fn write_bordered_row(
         let start = kp.index(i, i - 3);
         let ks: &mut [[f64; 2]; SPAN] = (&mut kp.data[start..start + SPAN]).try_into().unwrap();
         let cs: &mut [[f64; 2]; SPAN] = (&mut cp.data[start..start + SPAN]).try_into().unwrap();
-        for t in 0..7 {
-            let from = if l == 0 { t } else { 6 - t };
-            (ks[t * stride][l], cs[t * stride][l]) = (kw[from], cw[from]);
+        if l == 0 {
+            for t in 0..7 {
+                (ks[t * stride][0], cs[t * stride][0]) = (kw[t], cw[t]);
+            }
+        } else {
+            for t in 0..7 {
+                (ks[t * stride][1], cs[t * stride][1]) = (kw[6 - t], cw[6 - t]);
+            }
         }
         return;
     }
