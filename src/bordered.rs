@@ -11,20 +11,38 @@
 //! [ c_Aᵀ  c_Bᵀ  d ] [x_d]   [r_d]
 //! ```
 //!
-//! Each lane `l` holds one chain bordered by the shared unknown: the
+//! Each lane holds one chain bordered by the shared unknown: the
 //! `(m + 1) × (m + 1)` band matrix `[[A, a], [c_Aᵀ, d_A]]` in lane 0 and
 //! `[[B, b], [c_Bᵀ, d_B]]` in lane 1, with `d = d_A + d_B`. Both are
 //! factorised by the band LU with partial pivoting of [`crate::banded`]
 //! (LAPACK `dgbtf2`'s storage and steps, lane by lane, `kl = ku = 3`) over
 //! their first `m` columns, the border row eliminated but never a pivot
-//! candidate. What is left of the border rows, `d_A − g_Aᵀ f_A` and `d_B −
-//! g_Bᵀ f_B`, sums to the Schur complement `s = d − c_Aᵀ A⁻¹ a − c_Bᵀ B⁻¹ b`,
-//! the last pivot, shared (Golub & Van Loan, *Matrix Computations*, 4th ed.,
-//! sec. 4.5.4, block LU of an arrow matrix: the border's multipliers
-//! `g = U⁻ᵀ c` and its column `f = L⁻¹ P a` stay within the last rows, so no
-//! dense vector appears). The solve runs the two chains' forward and back
-//! passes in the two lanes of one vector and meets at the border: `x_d = (y_A
-//! + y_B)/s`.
+//! candidate. With `P_A A = L_A U_A` from those steps, lane 0 becomes
+//!
+//! ```text
+//! [[A, a], [c_Aᵀ, d_A]] = [[P_Aᵀ L_A, 0], [g_Aᵀ, 1]] · [[U_A, f_A], [0, d_A − g_Aᵀ f_A]]
+//! f_A = L_A⁻¹ P_A a   (the border column, carried through the row operations)
+//! g_Aᵀ = c_Aᵀ U_A⁻¹   (the border row's multipliers)
+//! ```
+//!
+//! and lane 1 likewise. Eliminating `x_A` and `x_B` from the border's equation,
+//! with `c_Aᵀ A⁻¹ a = g_Aᵀ f_A` and `c_Aᵀ A⁻¹ r_A = g_Aᵀ y_A`, `y_A = L_A⁻¹ P_A
+//! r_A` (and so for B):
+//!
+//! ```text
+//! s x_d = y_d,   s = (d_A − g_Aᵀ f_A) + (d_B − g_Bᵀ f_B),
+//!               y_d = (r_dA − g_Aᵀ y_A) + (r_dB − g_Bᵀ y_B),   r_d = r_dA + r_dB
+//! U_A x_A = y_A − f_A x_d,   U_B x_B = y_B − f_B x_d
+//! ```
+//!
+//! `s` (the Schur complement `d − c_Aᵀ A⁻¹ a − c_Bᵀ B⁻¹ b`) is the last pivot,
+//! the sum of what the two lanes leave of the border's diagonal; `y_d` the sum of
+//! what their forward passes leave of the border's row. `a` and `c_A` being
+//! non-zero in their last three rows only, `f_A` is within the last six (an
+//! interchange at column `j` reaches row `j + 3`) and `g_A` within the last
+//! three (`U_Aᵀ` is lower triangular): no dense vector appears.
+//! The solve runs the two chains' forward and back passes in the two lanes of
+//! one vector and meets at the border.
 //!
 //! The fibre model is of this form (the pendulum angle is the border, each
 //! fibre a chain from its anchor to D): half the rows of the one band
