@@ -643,6 +643,38 @@ mod tests {
         );
     }
 
+    /// `so`'s solves of `(αI − J) x = b` (after [`SecondOrder::gather`] of
+    /// `jac`) against the band LU of the whole matrix, for random `b`: equal
+    /// to 1e-9 of the largest component (the two eliminations' rounding).
+    fn solves_as_the_full_matrix(
+        so: &mut SecondOrder,
+        jac: &Banded,
+        alphas: &[f64],
+        rng: &mut Rng,
+        case: &str,
+    ) {
+        let (n, (kl, ku)) = (jac.dim(), jac.bandwidth());
+        for &alpha in alphas {
+            let mut full = Banded::new(n, kl, ku);
+            full.assign_shifted(jac, -1.0, alpha);
+            full.lu_factor().unwrap();
+            so.factor(alpha).unwrap();
+            let b: Vec<f64> = (0..n).map(|_| rng.next()).collect();
+            let (mut x, mut y) = (b.clone(), b.clone());
+            full.solve(&mut x);
+            so.solve(&mut y);
+            let scale = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for i in 0..n {
+                assert!(
+                    (x[i] - y[i]).abs() < 1e-9 * scale,
+                    "{case}, α {alpha}: x[{i}] {} vs {}",
+                    x[i],
+                    y[i]
+                );
+            }
+        }
+    }
+
     /// The model's layout with `masses` masses a side: blocks `[x, y, ẋ, ẏ]`,
     /// `[φ, ω]` in the middle; the pairs `(q, v)` in order.
     fn model_pairs(masses: usize) -> Vec<(usize, usize)> {
@@ -683,25 +715,8 @@ mod tests {
             let mut so = SecondOrder::bordered(pos, vel, (3, 3), c).expect("the model's layout");
             assert!(so.is_bordered());
             so.gather(&jac);
-            for alpha in [1e-2, 1.0, 30.0, 4e4] {
-                let mut full = Banded::new(n, 9, 9);
-                full.assign_shifted(&jac, -1.0, alpha);
-                full.lu_factor().unwrap();
-                so.factor(alpha).unwrap();
-                let b: Vec<f64> = (0..n).map(|_| rng.next()).collect();
-                let (mut x, mut y) = (b.clone(), b.clone());
-                full.solve(&mut x);
-                so.solve(&mut y);
-                let scale = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-                for i in 0..n {
-                    assert!(
-                        (x[i] - y[i]).abs() < 1e-9 * scale,
-                        "{masses} masses, α {alpha}: x[{i}] {} vs {}",
-                        x[i],
-                        y[i]
-                    );
-                }
-            }
+            let case = format!("{masses} masses");
+            solves_as_the_full_matrix(&mut so, &jac, &[1e-2, 1.0, 30.0, 4e4], &mut rng, &case);
         }
         // Not of the form: chains of unequal length, another band.
         let (pos, vel): (Vec<_>, Vec<_>) = model_pairs(3).into_iter().unzip();
@@ -714,18 +729,10 @@ mod tests {
     fn second_order_reduction_matches_the_full_solve() {
         let mut rng = Rng(42);
         // The model's layout: blocks [x, y, ẋ, ẏ], a [φ, ω] pair in the middle.
-        let mut chain = Vec::new();
-        for m in 0..5 {
-            chain.extend([(4 * m, 4 * m + 2), (4 * m + 1, 4 * m + 3)]);
-        }
-        chain.push((20, 21));
-        for m in 0..5 {
-            chain.extend([(22 + 4 * m, 24 + 4 * m), (23 + 4 * m, 25 + 4 * m)]);
-        }
+        let chain = model_pairs(5);
         let interleaved: Vec<_> = (0..15).map(|a| (2 * a, 2 * a + 1)).collect();
         for (pairs, kl, ku) in [(chain, 7, 5), (interleaved, 3, 3)] {
             let jac = second_order_jacobian(&mut rng, &pairs, kl, ku);
-            let n = jac.dim();
             // The pairs' band the full band implies.
             let (mut rl, mut ru) = (0, 0);
             for (a, &(_, va)) in pairs.iter().enumerate() {
@@ -738,25 +745,13 @@ mod tests {
             let (pos, vel) = pairs.iter().copied().unzip();
             let mut so = SecondOrder::new(pos, vel, (rl, ru));
             so.gather(&jac);
-            for alpha in [1e-2, 1.0, 4e4] {
-                let mut full = Banded::new(n, kl, ku);
-                full.assign_shifted(&jac, -1.0, alpha);
-                full.lu_factor().unwrap();
-                so.factor(alpha).unwrap();
-                let b: Vec<f64> = (0..n).map(|_| rng.next()).collect();
-                let (mut x, mut y) = (b.clone(), b.clone());
-                full.solve(&mut x);
-                so.solve(&mut y);
-                let scale = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-                for i in 0..n {
-                    assert!(
-                        (x[i] - y[i]).abs() < 1e-9 * scale,
-                        "α {alpha}: x[{i}] {} vs {}",
-                        x[i],
-                        y[i]
-                    );
-                }
-            }
+            solves_as_the_full_matrix(
+                &mut so,
+                &jac,
+                &[1e-2, 1.0, 4e4],
+                &mut rng,
+                &format!("band {kl}, {ku}"),
+            );
         }
     }
 }
