@@ -441,6 +441,31 @@ mod tests {
         }
     }
 
+    /// `times` against the whole matrix's product (entries below 1: sums of
+    /// seven products, rounding near 1e-16).
+    #[test]
+    fn multiplies_as_the_one_band_matrix_does() {
+        let mut rng = Rng(5);
+        for m in [1, 2, 3, 4, 7, 12] {
+            let pair = random(&mut rng, m, false);
+            let full = whole(&pair);
+            let x: Vec<f64> = (0..2 * m + 1).map(|_| rng.next() - 0.5).collect();
+            // In the lanes, with KL zeros before and KU after; the border's in both.
+            let mut q = vec![[0.0; 2]; m + 1 + KL + KU];
+            for j in 0..m {
+                q[KL + j] = [x[j], x[2 * m - j]];
+            }
+            q[KL + m] = [x[m]; 2];
+            let mut r = vec![[0.0; 2]; m + 1];
+            pair.times(&q, &mut r);
+            let row = |i: usize| (0..2 * m + 1).map(|j| full.get(i, j) * x[j]).sum::<f64>();
+            for (j, r) in r[..m].iter().enumerate() {
+                assert!((r[0] - row(j)).abs() < 1e-14 && (r[1] - row(2 * m - j)).abs() < 1e-14);
+            }
+            assert!((r[m][0] + r[m][1] - row(m)).abs() < 1e-14, "m {m}: the border's row");
+        }
+    }
+
     #[test]
     fn pivots_within_each_chain() {
         // Zero diagonals: interchanges in both lanes.
