@@ -119,88 +119,30 @@ impl Banded {
         // Fixed-length inner loops for the common lower bandwidths let the
         // compiler unroll and vectorise them (5x fewer instructions at kl = 7).
         match (self.kl, self.ku) {
-            (3, 3) => self.factor_3_3(),
-            (1, _) => self.factor::<1>(true, 0, 0),
-            (2, _) => self.factor::<2>(true, 0, 0),
-            (3, _) => self.factor::<3>(true, 0, 0),
-            (4, _) => self.factor::<4>(true, 0, 0),
-            (5, _) => self.factor::<5>(true, 0, 0),
-            (6, _) => self.factor::<6>(true, 0, 0),
-            (7, _) => self.factor::<7>(true, 0, 0),
-            (8, _) => self.factor::<8>(true, 0, 0),
-            _ => self.factor::<1>(false, 0, 0),
+            (1, _) => self.factor::<1>(true),
+            (2, _) => self.factor::<2>(true),
+            (3, _) => self.factor::<3>(true),
+            (4, _) => self.factor::<4>(true),
+            (5, _) => self.factor::<5>(true),
+            (6, _) => self.factor::<6>(true),
+            (7, _) => self.factor::<7>(true),
+            (8, _) => self.factor::<8>(true),
+            _ => self.factor::<1>(false),
         }
-    }
-
-    /// [`Self::lu_factor`] for `kl = ku = 3` (the reduced band of the fibre
-    /// chains): away from the last columns, column j's pivot candidates and
-    /// the `3 × 6` block it updates lie in one fixed window of the storage,
-    /// and every column updates all six columns to its right and swaps
-    /// across all seven: where the pivot rows so far do not reach (the
-    /// general code's `ju`), row j is zero there, and `x − m·0` and swapping
-    /// zeros change nothing. The same operations on the entries that matter,
-    /// in the same order: the same bits as [`Self::factor`] (a stored zero
-    /// may differ in its sign, which no product or sum of the factors and
-    /// solves sees).
-    #[inline(always)]
-    fn factor_3_3(&mut self) -> Result<(), Singular> {
-        // ld = 10, kv = 6: element (i, c) at 9c + 6 + i, so (j + r, j + t)
-        // at col + 9t + r with col = 10j + 6.
-        let n = self.n;
-        let interior = n.saturating_sub(6);
-        for j in 0..interior {
-            let col = 10 * j + 6;
-            let w: &mut [f64; 58] = (&mut self.data[col..col + 58]).try_into().unwrap();
-            let (mut p, mut max) = (0, w[0].abs());
-            for (r, v) in w[..4].iter().enumerate().skip(1) {
-                if v.abs() > max {
-                    (p, max) = (r, v.abs());
-                }
-            }
-            self.pivots[j] = j + p;
-            if max == 0.0 || !max.is_finite() {
-                return Err(Singular(j));
-            }
-            if p != 0 {
-                for t in 0..7 {
-                    w.swap(9 * t, 9 * t + p);
-                }
-            }
-            let inv = 1.0 / w[0];
-            self.inv_diag[j] = inv;
-            let m = [w[1] * inv, w[2] * inv, w[3] * inv];
-            w[1..4].copy_from_slice(&m);
-            for t in 1..7 {
-                let u = w[9 * t];
-                for r in 0..3 {
-                    w[9 * t + 1 + r] -= m[r] * u;
-                }
-            }
-        }
-        // The pivot rows so far reach at most column interior − 1 + 6 (none
-        // when no column was taken here).
-        let ju = if interior == 0 { 0 } else { (interior + 5).min(n - 1) };
-        self.factor::<3>(true, interior, ju)
     }
 
     /// [`Self::lu_factor`] with `kl = KL` when `fixed`, any `kl` otherwise,
-    /// from column `j0` on (the columns before factorised, their pivot rows
-    /// reaching column `ju` at most), then U's columns scaled for the solve.
+    /// then U's columns scaled for the solve.
     #[inline(always)]
-    fn factor<const KL: usize>(
-        &mut self,
-        fixed: bool,
-        j0: usize,
-        ju: usize,
-    ) -> Result<(), Singular> {
+    fn factor<const KL: usize>(&mut self, fixed: bool) -> Result<(), Singular> {
         let (n, kl, ku, ld) = (self.n, self.kl, self.ku, self.ld);
         // Row `kv` of the storage is the diagonal: U's superdiagonals lie
         // above; element (i, c) sits at c·(ld − 1) + kv + i.
         let kv = kl + ku;
         let a = &mut self.data[..];
         // `ju`: the last column the pivot rows so far reach.
-        let mut ju = ju;
-        for j in j0..n {
+        let mut ju = 0;
+        for j in 0..n {
             let km = kl.min(n - 1 - j);
             let full = fixed && km == KL;
             let col = j * ld + kv;
@@ -252,19 +194,10 @@ impl Banded {
                 }
             }
         }
-        // Scale U's off-diagonal columns by 1/U_jj for the solve (whole
-        // columns of the (3, 3) band as fixed windows).
-        let scale = |a: &mut [f64], j: usize, inv: f64| {
-            let col = j * ld + kv;
-            if kv == 6 && j >= 6 {
-                let u: &mut [f64; 6] = (&mut a[col - 6..col]).try_into().unwrap();
-                u.iter_mut().for_each(|u| *u *= inv);
-            } else {
-                a[col - j.min(kv)..col].iter_mut().for_each(|u| *u *= inv);
-            }
-        };
+        // Scale U's off-diagonal columns by 1/U_jj for the solve.
         for j in 1..n {
-            scale(a, j, self.inv_diag[j]);
+            let (col, inv) = (j * ld + kv, self.inv_diag[j]);
+            a[col - j.min(kv)..col].iter_mut().for_each(|u| *u *= inv);
         }
         Ok(())
     }
@@ -277,7 +210,7 @@ impl Banded {
         match (self.kl, self.kl + self.ku) {
             (1, 2) => self.solve_with::<1, 2>(b),
             (2, 4) => self.solve_with::<2, 4>(b),
-            (3, 6) => self.solve_3_6(b),
+            (3, 6) => self.solve_with::<3, 6>(b),
             (4, 8) => self.solve_with::<4, 8>(b),
             (5, 9) => self.solve_with::<5, 9>(b),
             (7, 12) => self.solve_with::<7, 12>(b),
@@ -287,70 +220,6 @@ impl Banded {
                 self.back_from(b, self.n - 1);
             }
         }
-    }
-
-    /// [`Self::solve`] for `kl = 3`, `kl + ku = 6` (the reduced band of the
-    /// fibre chains) with the rows the next columns update held in scalar
-    /// registers: the forward pass carries rows `j ..= j + 3`, the back
-    /// substitution rows `j − 6 ..= j`, each shifted by one a column, so a row
-    /// is loaded and stored once instead of once a column (the
-    /// store-and-reload was the latency chain of the solve; arrays as windows
-    /// went through the stack, scalars do not). The operations are those of
-    /// [`Self::solve_with`], in the same order: the same bits. The last
-    /// columns of each pass, where the window would leave the matrix, are
-    /// [`Self::solve_with`]'s.
-    #[inline(always)]
-    fn solve_3_6(&self, b: &mut [f64]) {
-        let (n, ld) = (self.n, self.ld);
-        if n <= 7 {
-            return self.solve_with::<3, 6>(b);
-        }
-        let a = &self.data[..];
-        let b = &mut b[..n];
-        // Forward: `cur` is row j, x0..x2 rows j + 1 ..= j + 3.
-        let (mut cur, mut x0, mut x1, mut x2) = (b[0], b[1], b[2], b[3]);
-        let mut j = 0;
-        while j + 4 < n {
-            match self.pivots[j] - j {
-                0 => {}
-                1 => std::mem::swap(&mut cur, &mut x0),
-                2 => std::mem::swap(&mut cur, &mut x1),
-                _ => std::mem::swap(&mut cur, &mut x2),
-            }
-            b[j] = cur;
-            let col = j * ld + 6;
-            let m: &[f64; 3] = a[col + 1..col + 4].try_into().unwrap();
-            let (y0, y1, y2) =
-                ((-m[0]).mul_add(cur, x0), (-m[1]).mul_add(cur, x1), (-m[2]).mul_add(cur, x2));
-            (cur, x0, x1, x2) = (y0, y1, y2, b[j + 4]);
-            j += 1;
-        }
-        b[j..j + 4].copy_from_slice(&[cur, x0, x1, x2]);
-        self.forward_from(b, j);
-        // Back substitution: `cur` is row j, x0..x5 rows j − 6 ..= j − 1.
-        let mut j = n - 1;
-        let mut cur = b[j];
-        let [mut x0, mut x1, mut x2, mut x3, mut x4, mut x5]: [f64; 6] =
-            b[j - 6..j].try_into().unwrap();
-        while j > 6 {
-            b[j] = cur * self.inv_diag[j];
-            // U's columns are scaled by 1/U_jj: the update takes row j before it.
-            let col = j * ld + 6;
-            let u: &[f64; 6] = a[col - 6..col].try_into().unwrap();
-            let y = [
-                (-u[0]).mul_add(cur, x0),
-                (-u[1]).mul_add(cur, x1),
-                (-u[2]).mul_add(cur, x2),
-                (-u[3]).mul_add(cur, x3),
-                (-u[4]).mul_add(cur, x4),
-                (-u[5]).mul_add(cur, x5),
-            ];
-            (cur, x5, x4, x3, x2, x1, x0) = (y[5], y[4], y[3], y[2], y[1], y[0], b[j - 7]);
-            j -= 1;
-        }
-        b[j] = cur;
-        b[j - 6..j].copy_from_slice(&[x0, x1, x2, x3, x4, x5]);
-        self.back_from(b, j);
     }
 
     /// The forward pass of the solve from column `j0` on, for any band.

@@ -153,7 +153,8 @@ impl BorderedPair {
         // updates lie in one fixed window of the storage (element (j + r, j +
         // t) at 10j + 6 + 9t + r), and every column updates all six columns to
         // its right and swaps across all seven: where a lane's pivot rows do
-        // not reach, its row j is zero there (as in `Banded::lu_factor`).
+        // not reach, its row j is zero there (the general
+        // loop's `ju`), and x − m·0 and swapping zeros change nothing.
         let interior = m.saturating_sub(5);
         for j in 0..interior {
             let col = j * LD + KV;

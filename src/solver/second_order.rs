@@ -340,8 +340,13 @@ fn write_bordered_row(
     let stride = LD - 1;
     // A whole row of seven within one lane: one fixed window of the storage.
     const SPAN: usize = 6 * (LD - 1) + 1;
-    let lane = if a >= 3 && a + 3 <= mid { Some(0) } else { None };
-    let lane = lane.or(if a >= mid + 3 && a + 3 < m { Some(1) } else { None });
+    let lane = if a >= 3 && a + 3 <= mid {
+        Some(0)
+    } else if a >= mid + 3 && a + 3 < m {
+        Some(1)
+    } else {
+        None
+    };
     if let (Some(l), 3, Some(kw), Some(cw)) =
         (lane, below, k.first_chunk::<7>(), c.first_chunk::<7>())
     {
@@ -446,7 +451,7 @@ fn band_solve(
     b: &mut [f64],
 ) {
     let m = pos.len();
-    let (kl, ku) = k.bandwidth();
+    let kl = k.bandwidth().0;
     for run in runs {
         match *run {
             Run::Blocks { first, at, count } => {
@@ -460,10 +465,7 @@ fn band_solve(
     }
     // K b_q row by row (independent sums), entries from K's band storage.
     let r = &mut r[..m];
-    match (kl, ku) {
-        (3, 3) => rows_times::<3, 3, 7, 10, 55>(k, q, r),
-        _ => r.iter_mut().enumerate().for_each(|(a, r)| *r = row_times(k, q, a)),
-    }
+    r.iter_mut().enumerate().for_each(|(a, r)| *r = row_times(k, q, a));
     for run in runs {
         match *run {
             Run::Blocks { first, at, count } => {
@@ -552,45 +554,6 @@ fn row_times(k: &Banded, q: &[f64], a: usize) -> f64 {
     let (start, stride) = (k.index(a, first), 2 * kl + ku);
     let q = &q[first + kl..=last + kl];
     (0..q.len()).fold(0.0, |sum, t| k.data[start + t * stride].mul_add(q[t], sum))
-}
-
-/// `r = K q` for `K` of band `(KL, KU)` (width `W`, leading dimension `LD`)
-/// and `q` with `KL` zeros before and `KU` after. Row `a`'s entries lie
-/// `LD − 1` apart in the storage from `a·LD + KL + KU − KL·(LD − 1)`, `SPAN`
-/// entries in all: the rows clear of the matrix's corners read them as one
-/// fixed window, no bounds checks per entry.
-#[inline(always)]
-fn rows_times<
-    const KL: usize,
-    const KU: usize,
-    const W: usize,
-    const LD: usize,
-    const SPAN: usize,
->(
-    k: &Banded,
-    q: &[f64],
-    r: &mut [f64],
-) {
-    debug_assert!(W == KL + KU + 1 && LD == 2 * KL + KU + 1 && SPAN == (W - 1) * (LD - 1) + 1);
-    let m = r.len();
-    let edge = |a| row_times(k, q, a);
-    if m < W {
-        r.iter_mut().enumerate().for_each(|(a, r)| *r = edge(a));
-        return;
-    }
-    for a in (0..KL).chain(m - KU..m) {
-        r[a] = edge(a);
-    }
-    for a in KL..m - KU {
-        let start = a * LD + KL + KU - KL * (LD - 1);
-        let row: &[f64; SPAN] = k.data[start..start + SPAN].try_into().unwrap();
-        let q: &[f64; W] = q[a..a + W].try_into().unwrap();
-        let mut sum = 0.0;
-        for t in 0..W {
-            sum = row[t * (LD - 1)].mul_add(q[t], sum);
-        }
-        r[a] = sum;
-    }
 }
 
 #[cfg(test)]
