@@ -1,7 +1,7 @@
 //! The fibre law (eq. 2) and the geometry of one straight fibre element,
 //! over any [`Scalar`] (the solver's `f64`, or duals for derivatives).
 
-use super::scalar::Scalar;
+use super::scalar::{Real, Scalar};
 
 /// Planar vector.
 pub type Vec2<S = f64> = [S; 2];
@@ -69,7 +69,7 @@ pub struct Element<S = f64> {
     pub rate: S,
 }
 
-impl<S: Scalar> Element<S> {
+impl<S: Real> Element<S> {
     /// The element between `p` (velocity `vp`) and `q` (velocity `vq`).
     #[inline]
     pub fn between(p: Vec2<S>, vp: Vec2<S>, q: Vec2<S>, vq: Vec2<S>) -> Self {

@@ -49,12 +49,13 @@
 use super::chain::sin_cos;
 use super::excitation::Excitation;
 use super::fibre::{Element, FibreLaw, Vec2};
-use super::model::Model;
+use super::model::{Model, Node};
 use super::pendulum::{attachment, attachment_at, moment};
+use super::scalar::{Lanes, Real};
 use crate::solver::Accelerations;
 
 /// A 2×2 matrix, row-major.
-type Mat2 = [[f64; 2]; 2];
+type Mat2<S = f64> = [[S; 2]; 2];
 
 const ZERO: Mat2 = [[0.0; 2]; 2];
 
@@ -66,25 +67,37 @@ fn segment_blocks(law: &FibreLaw, e: &Element, w: Vec2, taut: bool) -> Option<(f
     if !taut {
         return None;
     }
-    let tension = law.k * (e.length - law.rest) + law.b * e.rate;
-    if law.clamp && tension < 0.0 {
-        return None;
-    }
+    let blocks = taut_blocks(law, e, w);
+    (!(law.clamp && blocks.0 < 0.0)).then_some(blocks)
+}
+
+/// Fibre 1's `a` in lane 0, fibre 2's `b` with `x` and `y` exchanged in
+/// lane 1.
+#[inline(always)]
+fn exchanged(a: Vec2, b: Vec2) -> Vec2<Lanes> {
+    [Lanes([a[0], b[1]]), Lanes([a[1], b[0]])]
+}
+
+/// `(T, ∂F/∂r, ∂F/∂w)` of the taut law (unclamped), over `f64` or the two
+/// fibres' [`Lanes`]: `P w = w − (u·w) u` with `u·w = l̇`.
+#[inline(always)]
+fn taut_blocks<S: Real>(law: &FibreLaw, e: &Element<S>, w: Vec2<S>) -> (S, Mat2<S>, Mat2<S>) {
+    let tension = (e.length - law.rest) * law.k + e.rate * law.b;
     let u = e.unit;
-    let inv_l = 1.0 / e.length;
-    // P w = w − (u·w) u, with u·w = l̇.
+    let inv_l = S::constant(1.0) / e.length;
     let pw = [w[0] - e.rate * u[0], w[1] - e.rate * u[1]];
-    let mut gr = [[0.0; 2]; 2];
-    let mut gw = [[0.0; 2]; 2];
+    let (b_l, t_l) = (inv_l * law.b, tension * inv_l);
+    let mut gr = [[S::constant(0.0); 2]; 2];
+    let mut gw = gr;
     for a in 0..2 {
         for c in 0..2 {
             let uu = u[a] * u[c];
-            let p = if a == c { 1.0 } else { 0.0 } - uu;
-            gr[a][c] = law.k * uu + law.b * inv_l * u[a] * pw[c] + tension * inv_l * p;
-            gw[a][c] = law.b * uu;
+            let p = S::constant(if a == c { 1.0 } else { 0.0 }) - uu;
+            gr[a][c] = uu * law.k + b_l * u[a] * pw[c] + t_l * p;
+            gw[a][c] = uu * law.b;
         }
     }
-    Some((tension, gr, gw))
+    (tension, gr, gw)
 }
 
 #[inline]
@@ -139,9 +152,19 @@ impl Model {
     /// Writes the accelerations' Jacobians `K = ∂v̇/∂q` and `C = ∂v̇/∂v` of
     /// [`Self::derivatives`] at `(t, y)` on the branches `taut` into `acc`,
     /// every row once. Pairs are numbered as their positions lie in the state
-    /// ([`Layout::pair_of`](super::model::Layout::pair_of)); the band is [`Self::reduced_bandwidth`]. Each
-    /// segment's blocks are formed once, walking the chain from D to the
-    /// anchor: mass `j`'s rows follow from segments `j − 1` and `j`.
+    /// ([`Layout::pair_of`](super::model::Layout::pair_of)); the band is
+    /// [`Self::reduced_bandwidth`]. Each segment's blocks are formed once: the
+    /// segments at D per fibre (they enter the pendulum's row), then both
+    /// fibres' segments `j` together in two [`Lanes`], walking the chains from
+    /// D to the anchors: mass `j`'s rows follow from segments `j − 1` and `j`.
+    ///
+    /// Lane 1 holds fibre 2 with `x` and `y` exchanged. The blocks are
+    /// covariant under that exchange `S` (`G(S u, S w) = S G(u, w) S`, each
+    /// entry the same IEEE operations), so lane 1's row `r` is fibre 2's row
+    /// `1 − r` with its columns exchanged, and mass `j`'s rows of the two
+    /// fibres take one window, fibre 2's reversed
+    /// ([`Accelerations::write_row_pair`]): fibre 1's pairs run from its anchor
+    /// towards φ, fibre 2's away from φ.
     pub fn accelerations(
         &self,
         exc: &Excitation,
@@ -150,7 +173,7 @@ impl Model {
         taut: &[bool],
         acc: &mut Accelerations,
     ) {
-        let (n, lay, inv_m) = (self.layout.n, self.layout, self.inv_mass);
+        let (n, lay) = (self.layout.n, self.layout);
         let pend = lay.pendulum();
         let (phi, omega) = (y[pend], y[pend + 1]);
         // The kernel's sin/cos of φ (as D's in the right-hand side), once.
@@ -158,61 +181,33 @@ impl Model {
         let (d, dd) = attachment_at(self.p.d, (s, c), omega);
         let d_phi = [self.p.d * c, -self.p.d * s];
         let p0 = lay.pair_of(pend);
+        let anchors = self.anchors(exc, t);
+        let segments = n + 1;
         // The pendulum's row: (∂/∂φ, ∂/∂ω) of I_A φ̈, then per fibre the
         // columns of mass 1 (x, y) as (∂/∂x, ∂/∂ẋ).
         let mut pendulum = (self.p.m * self.p.g * 0.5 * self.p.l * c, 0.0);
         let mut first_mass = [[(0.0, 0.0); 2]; 2];
-        for (f, &anchor) in self.anchors(exc, t).iter().enumerate() {
-            let taut = &taut[f * (n + 1)..(f + 1) * (n + 1)];
-            // Segment j − 1's blocks, and ∂F_0/∂φ, ∂F_0/∂ω of segment 0.
-            let (mut prev, mut at_d) = ((ZERO, ZERO), ([0.0; 2], [0.0; 2]));
-            let mut from = (d, dd);
-            for (j, &branch) in taut.iter().enumerate() {
-                let to = if j < n {
-                    let o = lay.mass(f, j + 1);
-                    ([y[o], y[o + 1]], [y[o + 2], y[o + 3]])
-                } else {
-                    anchor
-                };
-                let e = Element::between(from.0, from.1, to.0, to.1);
-                let w = [to.1[0] - from.1[0], to.1[1] - from.1[1]];
-                let (tension, gr, gw) =
-                    segment_blocks(&self.segment, &e, w, branch).unwrap_or((0.0, ZERO, ZERO));
-                if j == 0 {
-                    let (dp, dv, dw) = (mul(&gr, d_phi), mul(&gw, d), mul(&gw, d_phi));
-                    at_d = ([omega * dv[0] - dp[0], omega * dv[1] - dp[1]], [-dw[0], -dw[1]]);
-                    let force = [tension * e.unit[0], tension * e.unit[1]];
-                    pendulum.0 += moment(d_phi, force) + moment(d, at_d.0);
-                    pendulum.1 += moment(d, at_d.1);
-                    for (a, col) in first_mass[f].iter_mut().enumerate() {
-                        *col = (moment(d, [gr[0][a], gr[1][a]]), moment(d, [gw[0][a], gw[1][a]]));
-                    }
-                } else {
-                    // Node j is segment j − 1's far end (pulled by −F_{j−1})
-                    // and segment j's near end (pulled by F_j).
-                    let own = lay.pair_of(lay.mass(f, j));
-                    let next = (j < n).then(|| lay.pair_of(lay.mass(f, j + 1)));
-                    let back = (j > 1).then(|| lay.pair_of(lay.mass(f, j - 1)));
-                    for r in 0..2 {
-                        let mut row = RowWindow::new(own + r);
-                        for col in 0..2 {
-                            let k = -(prev.0[r][col] + gr[r][col]) * inv_m;
-                            row.add(own + col, k, -(prev.1[r][col] + gw[r][col]) * inv_m);
-                            if let Some(next) = next {
-                                row.add(next + col, gr[r][col] * inv_m, gw[r][col] * inv_m);
-                            }
-                            if let Some(back) = back {
-                                row.add(back + col, prev.0[r][col] * inv_m, prev.1[r][col] * inv_m);
-                            }
-                        }
-                        if j == 1 {
-                            row.add(p0, -at_d.0[r] * inv_m, -at_d.1[r] * inv_m);
-                        }
-                        row.write(acc);
-                    }
-                }
-                (prev, from) = ((gr, gw), to);
+        // Segment 0 of each fibre (D to mass 1), and ∂F_0/∂φ, ∂F_0/∂ω.
+        let mut at_d = [([0.0; 2], [0.0; 2]); 2];
+        let mut first = [(ZERO, ZERO); 2];
+        for f in 0..2 {
+            let to = if n > 0 { self.node_at(y, f, 1) } else { anchors[f] };
+            let e = Element::between(d, dd, to.0, to.1);
+            let w = [to.1[0] - dd[0], to.1[1] - dd[1]];
+            let (tension, gr, gw) = segment_blocks(&self.segment, &e, w, taut[f * segments])
+                .unwrap_or((0.0, ZERO, ZERO));
+            let (dp, dv, dw) = (mul(&gr, d_phi), mul(&gw, d), mul(&gw, d_phi));
+            at_d[f] = ([omega * dv[0] - dp[0], omega * dv[1] - dp[1]], [-dw[0], -dw[1]]);
+            let force = [tension * e.unit[0], tension * e.unit[1]];
+            pendulum.0 += moment(d_phi, force) + moment(d, at_d[f].0);
+            pendulum.1 += moment(d, at_d[f].1);
+            for (a, col) in first_mass[f].iter_mut().enumerate() {
+                *col = (moment(d, [gr[0][a], gr[1][a]]), moment(d, [gw[0][a], gw[1][a]]));
             }
+            first[f] = (gr, gw);
+        }
+        if n > 0 {
+            self.mass_rows(y, &anchors, taut, first, at_d, acc);
         }
         let inv_i = 1.0 / self.p.i_a;
         let mut row = RowWindow::new(p0);
@@ -226,6 +221,81 @@ impl Model {
             }
         }
         row.write(acc);
+    }
+
+    /// The rows of the masses ([`Self::accelerations`]): segments `1..=n`
+    /// of both fibres in the lanes (fibre 2 exchanged), from the blocks of
+    /// segment 0 (`first`) and `∂F_0/∂φ`, `∂F_0/∂ω` (`at_d`) per fibre.
+    fn mass_rows(
+        &self,
+        y: &[f64],
+        anchors: &[Node; 2],
+        taut: &[bool],
+        first: [(Mat2, Mat2); 2],
+        at_d: [(Vec2, Vec2); 2],
+        acc: &mut Accelerations,
+    ) {
+        let (n, lay, inv_m, law) = (self.layout.n, self.layout, self.inv_mass, &self.segment);
+        let segments = n + 1;
+        let lanes = |a: Mat2, b: Mat2| -> Mat2<Lanes> {
+            std::array::from_fn(|r| exchanged(a[r], b[1 - r]))
+        };
+        let node = |a: Node, b: Node| (exchanged(a.0, b.0), exchanged(a.1, b.1));
+        let mass = |j: usize| node(self.node_at(y, 0, j), self.node_at(y, 1, j));
+        let mut prev = (lanes(first[0].0, first[1].0), lanes(first[0].1, first[1].1));
+        let at_d = (exchanged(at_d[0].0, at_d[1].0), exchanged(at_d[0].1, at_d[1].1));
+        let mut from = mass(1);
+        for j in 1..=n {
+            let to = if j < n { mass(j + 1) } else { node(anchors[0], anchors[1]) };
+            let e = Element::between(from.0, from.1, to.0, to.1);
+            let w = [to.1[0] - from.1[0], to.1[1] - from.1[1]];
+            let (tension, mut gr, mut gw) = taut_blocks(law, &e, w);
+            // As segment_blocks: no force off the taut branch or when clamped.
+            for l in 0..2 {
+                if !taut[l * segments + j] || law.clamp && tension.0[l] < 0.0 {
+                    for (gr, gw) in gr.iter_mut().flatten().zip(gw.iter_mut().flatten()) {
+                        (gr.0[l], gw.0[l]) = (0.0, 0.0);
+                    }
+                }
+            }
+            // Mass j's rows: fibre 1's in pair order (the next mass two pairs
+            // before, the one behind two after), fibre 2's mirrored.
+            let own = lay.pair_of(lay.mass(0, j));
+            let mirrored = lay.pair_of(lay.mass(1, j)) + 1;
+            let p0 = lay.pair_of(lay.pendulum());
+            debug_assert_eq!(own + mirrored, 2 * p0, "the fibres' pairs mirror around φ");
+            debug_assert!(j == 1 || lay.pair_of(lay.mass(0, j - 1)) == own + 2);
+            for r in 0..2 {
+                let (mut k, mut c) = ([Lanes::default(); 7], [Lanes::default(); 7]);
+                for col in 0..2 {
+                    let t = 3 + col - r;
+                    k[t] += -(prev.0[r][col] + gr[r][col]) * inv_m;
+                    c[t] += -(prev.1[r][col] + gw[r][col]) * inv_m;
+                    if j < n {
+                        k[t - 2] += gr[r][col] * inv_m;
+                        c[t - 2] += gw[r][col] * inv_m;
+                    }
+                    if j > 1 {
+                        k[t + 2] += prev.0[r][col] * inv_m;
+                        c[t + 2] += prev.1[r][col] * inv_m;
+                    }
+                }
+                if j == 1 {
+                    // φ's column, two pairs after mass 1's x.
+                    k[5 - r] += -at_d.0[r] * inv_m;
+                    c[5 - r] += -at_d.1[r] * inv_m;
+                }
+                acc.write_row_pair(own + r, mirrored - r, &k.map(|k| k.0), &c.map(|c| c.0));
+            }
+            (prev, from) = ((gr, gw), to);
+        }
+    }
+
+    /// Position and velocity of mass `j` of fibre `f`.
+    #[inline(always)]
+    fn node_at(&self, y: &[f64], f: usize, j: usize) -> Node {
+        let o = self.layout.mass(f, j);
+        ([y[o], y[o + 1]], [y[o + 2], y[o + 3]])
     }
 
     /// Writes `∂f/∂t` of [`Self::derivatives`] at `(t, y)` on the branches

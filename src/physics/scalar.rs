@@ -1,6 +1,6 @@
 //! The numbers the model's kinematics and fibre law are written over: `f64`,
-//! or a forward-mode dual number that carries one directional derivative
-//! along with the value.
+//! a forward-mode dual number that carries one directional derivative
+//! along with the value, or two `f64` lanes (the two fibres at once).
 //!
 //! A [`Dual`] `v + d ε` with `ε² = 0` obeys `f(v + d ε) = f(v) + f'(v) d ε`
 //! for every smooth `f`, so evaluating a function on duals whose `d` parts
@@ -24,10 +24,10 @@
 
 use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub};
 
-/// A real number type the physics can be evaluated over. Operations with a
-/// plain `f64` take it as a constant. For `f64` every method is the plain
-/// operation, so generic code compiles to the same instructions.
-pub trait Scalar:
+/// The arithmetic of the fibre geometry ([`super::fibre::Element`]) and the
+/// segment law: the field operations and the square root, lane by lane for
+/// [`Lanes`]. Operations with a plain `f64` take it as a constant.
+pub trait Real:
     Copy
     + std::fmt::Debug
     + Add<Output = Self>
@@ -40,29 +40,38 @@ pub trait Scalar:
     + Sub<f64, Output = Self>
     + Mul<f64, Output = Self>
 {
-    /// The constant `v` (no derivative).
+    /// The constant `v` (no derivative; in every lane).
     fn constant(v: f64) -> Self;
+    fn sqrt(self) -> Self;
+}
+
+/// A real number type the physics can be evaluated over: one number with
+/// a value to branch on. For `f64` every method is the plain operation, so
+/// generic code compiles to the same instructions.
+pub trait Scalar: Real {
     /// The value part.
     fn value(self) -> f64;
-    fn sqrt(self) -> Self;
     fn sin_cos(self) -> (Self, Self);
     /// Zero, derivative included: a shortcut taken on it must not drop a
     /// derivative.
     fn is_zero(self) -> bool;
 }
 
-impl Scalar for f64 {
+impl Real for f64 {
     #[inline]
     fn constant(v: f64) -> Self {
         v
     }
     #[inline]
-    fn value(self) -> f64 {
-        self
-    }
-    #[inline]
     fn sqrt(self) -> Self {
         f64::sqrt(self)
+    }
+}
+
+impl Scalar for f64 {
+    #[inline]
+    fn value(self) -> f64 {
+        self
     }
     #[inline]
     fn sin_cos(self) -> (Self, Self) {
@@ -87,16 +96,19 @@ impl Dual {
     }
 }
 
-impl Scalar for Dual {
+impl Real for Dual {
     fn constant(v: f64) -> Self {
         Self::new(v, 0.0)
-    }
-    fn value(self) -> f64 {
-        self.value
     }
     fn sqrt(self) -> Self {
         let s = self.value.sqrt();
         Self::new(s, self.deriv / (2.0 * s))
+    }
+}
+
+impl Scalar for Dual {
+    fn value(self) -> f64 {
+        self.value
     }
     fn sin_cos(self) -> (Self, Self) {
         let (s, c) = self.value.sin_cos();
@@ -167,6 +179,74 @@ impl Mul<f64> for Dual {
     type Output = Self;
     fn mul(self, b: f64) -> Self {
         Self::new(self.value * b, self.deriv * b)
+    }
+}
+
+/// Two `f64` lanes, every operation lane by lane: the same IEEE operation in
+/// each lane as on one `f64`, so a lane's result is bit for bit that of the
+/// scalar code (the compiler emits one two-lane instruction for both).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Lanes(pub [f64; 2]);
+
+impl Lanes {
+    /// `f` on each lane.
+    #[inline(always)]
+    fn map(self, f: impl Fn(f64) -> f64) -> Self {
+        Self([f(self.0[0]), f(self.0[1])])
+    }
+
+    /// `f` on each pair of lanes.
+    #[inline(always)]
+    fn zip(self, b: Self, f: impl Fn(f64, f64) -> f64) -> Self {
+        Self([f(self.0[0], b.0[0]), f(self.0[1], b.0[1])])
+    }
+}
+
+impl Real for Lanes {
+    #[inline(always)]
+    fn constant(v: f64) -> Self {
+        Self([v; 2])
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        self.map(f64::sqrt)
+    }
+}
+
+/// The operators of [`Lanes`], lane by lane, with `Lanes` and with `f64`.
+macro_rules! lane_operators {
+    ($($op:ident $method:ident),*) => {$(
+        impl $op for Lanes {
+            type Output = Self;
+            #[inline(always)]
+            fn $method(self, b: Self) -> Self {
+                self.zip(b, |a, b| a.$method(b))
+            }
+        }
+        impl $op<f64> for Lanes {
+            type Output = Self;
+            #[inline(always)]
+            fn $method(self, b: f64) -> Self {
+                self.map(|a| a.$method(b))
+            }
+        }
+    )*};
+}
+
+lane_operators!(Add add, Sub sub, Mul mul, Div div);
+
+impl Neg for Lanes {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        self.map(|a| -a)
+    }
+}
+
+impl AddAssign for Lanes {
+    #[inline(always)]
+    fn add_assign(&mut self, b: Self) {
+        *self = *self + b;
     }
 }
 

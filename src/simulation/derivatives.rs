@@ -24,7 +24,7 @@
 
 use super::Simulation;
 use crate::physics::excitation::Instant;
-use crate::physics::scalar::{Dual, Scalar};
+use crate::physics::scalar::{Dual, Real};
 
 impl Simulation {
     /// Calls `visit(slot, dh/dt)` for every output at the current time.

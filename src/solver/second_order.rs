@@ -281,6 +281,36 @@ impl Accelerations<'_> {
             }
         }
     }
+
+    /// Writes rows `a` and `b` of `K` and `C` at once: lane 0 of `k[t]`,
+    /// `c[t]` is row `a`'s entry of column `a − 3 + t` (the window of
+    /// [`Self::write_row`], `below = 3`), lane 1 row `b`'s of column
+    /// `b + 3 − t` (its window reversed). Two rows mirrored around the
+    /// border (`a + b = 2·border`) are one chain row in the two lanes of a
+    /// [`BorderedPair`]: written there as one window of lane pairs.
+    #[inline(always)]
+    pub fn write_row_pair(&mut self, a: usize, b: usize, k: &[[f64; 2]; 7], c: &[[f64; 2]; 7]) {
+        if let Target::Bordered { k: kp, c: cp, border } = &mut self.to {
+            let mid = *border;
+            if a + b == 2 * mid && a >= 3 && a + 3 <= mid {
+                const SPAN: usize = 6 * (LD - 1) + 1;
+                let start = kp.index(a, a - 3);
+                let ks: &mut [[f64; 2]; SPAN] =
+                    (&mut kp.data[start..start + SPAN]).try_into().unwrap();
+                let cs: &mut [[f64; 2]; SPAN] =
+                    (&mut cp.data[start..start + SPAN]).try_into().unwrap();
+                for t in 0..7 {
+                    (ks[t * (LD - 1)], cs[t * (LD - 1)]) = (k[t], c[t]);
+                }
+                return;
+            }
+        }
+        let lane = |w: &[[f64; 2]; 7], l: usize| -> [f64; 7] {
+            std::array::from_fn(|t| if l == 0 { w[t][0] } else { w[6 - t][1] })
+        };
+        self.write_row(a, 3, &lane(k, 0), &lane(c, 0));
+        self.write_row(b, 3, &lane(k, 1), &lane(c, 1));
+    }
 }
 
 /// [`Accelerations::write_row`] into one band matrix.
@@ -338,33 +368,6 @@ fn write_bordered_row(
     // (lane 1 reversed: the window's columns run backwards there); the
     // border's into both.
     let stride = LD - 1;
-    // A whole row of seven within one lane: one fixed window of the storage.
-    const SPAN: usize = 6 * (LD - 1) + 1;
-    let lane = if a >= 3 && a + 3 <= mid {
-        Some(0)
-    } else if a >= mid + 3 && a + 3 < m {
-        Some(1)
-    } else {
-        None
-    };
-    if let (Some(l), 3, Some(kw), Some(cw)) =
-        (lane, below, k.first_chunk::<7>(), c.first_chunk::<7>())
-    {
-        let i = if l == 0 { a } else { 2 * mid - a };
-        let start = kp.index(i, i - 3);
-        let ks: &mut [[f64; 2]; SPAN] = (&mut kp.data[start..start + SPAN]).try_into().unwrap();
-        let cs: &mut [[f64; 2]; SPAN] = (&mut cp.data[start..start + SPAN]).try_into().unwrap();
-        if l == 0 {
-            for t in 0..7 {
-                (ks[t * stride][0], cs[t * stride][0]) = (kw[t], cw[t]);
-            }
-        } else {
-            for t in 0..7 {
-                (ks[t * stride][1], cs[t * stride][1]) = (kw[6 - t], cw[6 - t]);
-            }
-        }
-        return;
-    }
     if a <= mid {
         let (start, from) = (kp.index(a, first), first + below - a);
         for t in 0..=last.min(mid) - first {
