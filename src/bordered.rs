@@ -50,6 +50,9 @@
 
 use crate::banded::Singular;
 
+#[cfg(target_arch = "x86_64")]
+mod avx2;
+
 /// Sub- and superdiagonals of each chain.
 pub const KL: usize = 3;
 const KU: usize = 3;
@@ -265,48 +268,15 @@ impl BorderedPair {
     /// of `b[m]` hold its solution on return. Away from the ends the rows the
     /// next columns update are carried in registers (as
     /// [`crate::banded::Banded::solve`]'s `(3, 3)` case does), a row loaded and
-    /// stored once.
+    /// stored once; with AVX2 in intrinsics ([`avx2`]), the same operations.
     #[inline(always)]
     pub fn solve(&self, b: &mut [[f64; 2]]) {
         let (m, a) = (self.m, &self.data[..]);
         let b = &mut b[..=m];
-        // Forward: `cur` is row j, x0..x2 rows j + 1 ..= j + 3.
-        let mut j = 0;
-        if m >= 4 {
-            let (mut cur, mut x0, mut x1, mut x2) = (b[0], b[1], b[2], b[3]);
-            while j + 3 < m {
-                let p = self.pivots[j];
-                if p != [0, 0] {
-                    for (l, p) in p.into_iter().enumerate() {
-                        match p {
-                            0 => {}
-                            1 => std::mem::swap(&mut cur[l], &mut x0[l]),
-                            2 => std::mem::swap(&mut cur[l], &mut x1[l]),
-                            _ => std::mem::swap(&mut cur[l], &mut x2[l]),
-                        }
-                    }
-                }
-                b[j] = cur;
-                let col = j * LD + KV;
-                let mult: &[[f64; 2]; 3] = a[col + 1..col + 4].try_into().unwrap();
-                let update = |mult: [f64; 2], x: [f64; 2]| {
-                    [(-mult[0]).mul_add(cur[0], x[0]), (-mult[1]).mul_add(cur[1], x[1])]
-                };
-                (cur, x0, x1, x2) =
-                    (update(mult[0], x0), update(mult[1], x1), update(mult[2], x2), b[j + 4]);
-                j += 1;
-            }
-            b[j..j + 4].copy_from_slice(&[cur, x0, x1, x2]);
-        }
+        let mut j = if m >= 4 { self.forward_window(b) } else { 0 };
         for j in j..m {
             let below = KL.min(m - j);
-            for (l, &p) in self.pivots[j].iter().enumerate() {
-                if p != 0 {
-                    let t = b[j][l];
-                    b[j][l] = b[j + p as usize][l];
-                    b[j + p as usize][l] = t;
-                }
-            }
+            swap_lanes(&mut b[j..], self.pivots[j]);
             let (cur, col) = (b[j], j * LD + KV);
             for (x, mult) in b[j + 1..=j + below].iter_mut().zip(&a[col + 1..=col + below]) {
                 *x = [(-mult[0]).mul_add(cur[0], x[0]), (-mult[1]).mul_add(cur[1], x[1])];
@@ -314,35 +284,7 @@ impl BorderedPair {
         }
         let y = b[m][0] + b[m][1];
         b[m] = [y; 2];
-        // Back: `cur` is row j, x0..x5 rows j − 6 ..= j − 1 (U's columns are
-        // scaled by 1/U_jj: the update takes row j before it is).
-        let mut j = m;
-        if m > KV {
-            let mut cur = b[j];
-            let [mut x0, mut x1, mut x2, mut x3, mut x4, mut x5]: [[f64; 2]; 6] =
-                b[j - 6..j].try_into().unwrap();
-            while j > KV {
-                let inv = self.inv_diag[j];
-                b[j] = [cur[0] * inv[0], cur[1] * inv[1]];
-                let col = j * LD + KV;
-                let u: &[[f64; 2]; 6] = a[col - 6..col].try_into().unwrap();
-                let update = |u: [f64; 2], x: [f64; 2]| {
-                    [(-u[0]).mul_add(cur[0], x[0]), (-u[1]).mul_add(cur[1], x[1])]
-                };
-                let y = [
-                    update(u[0], x0),
-                    update(u[1], x1),
-                    update(u[2], x2),
-                    update(u[3], x3),
-                    update(u[4], x4),
-                    update(u[5], x5),
-                ];
-                (cur, x5, x4, x3, x2, x1, x0) = (y[5], y[4], y[3], y[2], y[1], y[0], b[j - 7]);
-                j -= 1;
-            }
-            b[j] = cur;
-            b[j - 6..j].copy_from_slice(&[x0, x1, x2, x3, x4, x5]);
-        }
+        j = if m > KV { self.back_window(b) } else { m };
         for j in (0..=j).rev() {
             let col = j * LD + KV;
             let bj = b[j];
@@ -351,6 +293,96 @@ impl BorderedPair {
             for (x, u) in b[lo..j].iter_mut().zip(&a[col - (j - lo)..col]) {
                 *x = [(-u[0]).mul_add(bj[0], x[0]), (-u[1]).mul_add(bj[1], x[1])];
             }
+        }
+    }
+
+    /// The forward pass over rows `j` while `j + 3 < m` (`m >= 4`): `cur` is
+    /// row `j`, `x0..x2` rows `j + 1 ..= j + 3`. Returns the first row left.
+    #[inline(always)]
+    fn forward_window(&self, b: &mut [[f64; 2]]) -> usize {
+        #[cfg(target_arch = "x86_64")]
+        if crate::simd::avx2() {
+            // SAFETY: the CPU has AVX2 and FMA (simd::avx2).
+            return unsafe { avx2::forward_window(self, b) };
+        }
+        let (m, a) = (self.m, &self.data[..]);
+        let mut j = 0;
+        let (mut cur, mut x0, mut x1, mut x2) = (b[0], b[1], b[2], b[3]);
+        while j + 3 < m {
+            let p = self.pivots[j];
+            if p != [0, 0] {
+                for (l, p) in p.into_iter().enumerate() {
+                    match p {
+                        0 => {}
+                        1 => std::mem::swap(&mut cur[l], &mut x0[l]),
+                        2 => std::mem::swap(&mut cur[l], &mut x1[l]),
+                        _ => std::mem::swap(&mut cur[l], &mut x2[l]),
+                    }
+                }
+            }
+            b[j] = cur;
+            let col = j * LD + KV;
+            let mult: &[[f64; 2]; 3] = a[col + 1..col + 4].try_into().unwrap();
+            let update = |mult: [f64; 2], x: [f64; 2]| {
+                [(-mult[0]).mul_add(cur[0], x[0]), (-mult[1]).mul_add(cur[1], x[1])]
+            };
+            (cur, x0, x1, x2) =
+                (update(mult[0], x0), update(mult[1], x1), update(mult[2], x2), b[j + 4]);
+            j += 1;
+        }
+        b[j..j + 4].copy_from_slice(&[cur, x0, x1, x2]);
+        j
+    }
+
+    /// The back substitution over rows `j` from `m` while `j > 6` (`m > 6`):
+    /// `cur` is row `j`, `x0..x5` rows `j − 6 ..= j − 1` (U's columns are
+    /// scaled by 1/U_jj: the update takes row `j` before it is). Returns the
+    /// row left in `b[j]` unscaled.
+    #[inline(always)]
+    fn back_window(&self, b: &mut [[f64; 2]]) -> usize {
+        #[cfg(target_arch = "x86_64")]
+        if crate::simd::avx2() {
+            // SAFETY: the CPU has AVX2 and FMA (simd::avx2).
+            return unsafe { avx2::back_window(self, b) };
+        }
+        let (m, a) = (self.m, &self.data[..]);
+        let mut j = m;
+        let mut cur = b[j];
+        let [mut x0, mut x1, mut x2, mut x3, mut x4, mut x5]: [[f64; 2]; 6] =
+            b[j - 6..j].try_into().unwrap();
+        while j > KV {
+            let inv = self.inv_diag[j];
+            b[j] = [cur[0] * inv[0], cur[1] * inv[1]];
+            let col = j * LD + KV;
+            let u: &[[f64; 2]; 6] = a[col - 6..col].try_into().unwrap();
+            let update = |u: [f64; 2], x: [f64; 2]| {
+                [(-u[0]).mul_add(cur[0], x[0]), (-u[1]).mul_add(cur[1], x[1])]
+            };
+            let y = [
+                update(u[0], x0),
+                update(u[1], x1),
+                update(u[2], x2),
+                update(u[3], x3),
+                update(u[4], x4),
+                update(u[5], x5),
+            ];
+            (cur, x5, x4, x3, x2, x1, x0) = (y[5], y[4], y[3], y[2], y[1], y[0], b[j - 7]);
+            j -= 1;
+        }
+        b[j] = cur;
+        b[j - 6..j].copy_from_slice(&[x0, x1, x2, x3, x4, x5]);
+        j
+    }
+}
+
+/// Row 0 of `rows` interchanged with row `p[l]` in lane `l`.
+#[inline(always)]
+fn swap_lanes(rows: &mut [[f64; 2]], p: [u8; 2]) {
+    for (l, p) in p.into_iter().enumerate() {
+        if p != 0 {
+            let t = rows[0][l];
+            rows[0][l] = rows[p as usize][l];
+            rows[p as usize][l] = t;
         }
     }
 }
@@ -439,6 +471,30 @@ mod tests {
                 y[m][0],
                 x[m]
             );
+        }
+    }
+
+    /// The windows of the forward and back passes give the same bits in the
+    /// portable and the AVX2 version, with and without interchanges.
+    #[test]
+    fn both_versions_solve_alike() {
+        let mut rng = Rng(3);
+        for (m, strong) in [(4, false), (7, true), (8, false), (40, false), (100, false)] {
+            let mut pair = random(&mut rng, m, strong);
+            pair.factor().unwrap();
+            assert_eq!(pair.pivots.iter().any(|p| *p != [0, 0]), !strong, "m {m}: interchanges");
+            let rhs: Vec<[f64; 2]> = (0..=m).map(|_| [rng.next(), rng.next()]).collect();
+            let mut solutions = Vec::new();
+            crate::simd::with_each_version(|| {
+                let mut x = rhs.clone();
+                pair.solve(&mut x);
+                solutions.push(x);
+            });
+            for x in &solutions[1..] {
+                let bits =
+                    |x: &[[f64; 2]]| x.iter().flatten().map(|v| v.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(x), bits(&solutions[0]), "m {m}");
+            }
         }
     }
 
