@@ -269,21 +269,21 @@ impl Model {
                 let (mut k, mut c) = ([Lanes::default(); 7], [Lanes::default(); 7]);
                 for col in 0..2 {
                     let t = 3 + col - r;
-                    k[t] += -(prev.0[r][col] + gr[r][col]) * inv_m;
-                    c[t] += -(prev.1[r][col] + gw[r][col]) * inv_m;
+                    k[t] = -(prev.0[r][col] + gr[r][col]) * inv_m;
+                    c[t] = -(prev.1[r][col] + gw[r][col]) * inv_m;
                     if j < n {
-                        k[t - 2] += gr[r][col] * inv_m;
-                        c[t - 2] += gw[r][col] * inv_m;
+                        k[t - 2] = gr[r][col] * inv_m;
+                        c[t - 2] = gw[r][col] * inv_m;
                     }
                     if j > 1 {
-                        k[t + 2] += prev.0[r][col] * inv_m;
-                        c[t + 2] += prev.1[r][col] * inv_m;
+                        k[t + 2] = prev.0[r][col] * inv_m;
+                        c[t + 2] = prev.1[r][col] * inv_m;
                     }
                 }
                 if j == 1 {
                     // φ's column, two pairs after mass 1's x.
-                    k[5 - r] += -at_d.0[r] * inv_m;
-                    c[5 - r] += -at_d.1[r] * inv_m;
+                    k[5 - r] = -at_d.0[r] * inv_m;
+                    c[5 - r] = -at_d.1[r] * inv_m;
                 }
                 acc.write_row_pair(own + r, mirrored - r, &k.map(|k| k.0), &c.map(|c| c.0));
             }
