@@ -39,15 +39,16 @@ impl Method {
     /// eigenvalue magnitude of the chain: `4 b_s/m_p` for the overdamped
     /// axial mode of the segments (damping `b_s = (n+1) b_v`, masses
     /// `m_p = m_v/n`), or `2 sqrt(k_s/m_p)` for an undamped one. Rodas4's
-    /// step follows the tolerance. The threshold, 1.3e5 s⁻¹ at tol 1e-4 and
-    /// growing like `tol^−0.39`, takes Rodas4 for steel fibres from n = 12 at
-    /// tol 1e-4, 19 at 1e-5, 29 at 1e-6 and 8 at 1e-3, within 15 % of where
-    /// the two methods' CPU times cross (first second,
-    /// docs/measurements/method-crossover.md: equal within 1 % at n = 11 and
-    /// 1e-4 and at 17 and 1e-5, within 3 % at 30 and 1e-6; at the last n
-    /// below each threshold Rodas4 is 8 % faster at 7 and 1e-3, 5 % at 18 and
-    /// 1e-5, DOPRI5 5 % faster at 10 and 1e-4, the default case); the cost of
-    /// both methods against n is measured in docs/work_precision.md.
+    /// step follows the tolerance. The threshold, 1.1e5 s⁻¹ at tol 1e-4 and
+    /// growing like `tol^−0.39`, takes Rodas4 for steel fibres from n = 11 at
+    /// tol 1e-4, 17 at 1e-5, 27 at 1e-6 and 7 at 1e-3. At the last n below
+    /// each threshold DOPRI5's CPU time over Rodas4's (first second, two runs:
+    /// docs/measurements/method-crossover.md and method-crossover-boundaries.md)
+    /// is 1.12 twice at 10 and 1e-4 (the default case), 1.03 and 1.00 at 16
+    /// and 1e-5, 1.08 and 1.07 at 26 and 1e-6: within 15 % of the crossing;
+    /// at 6 and 1e-3, where both take 0.02-0.05 s and runs scatter more,
+    /// 1.00 and 1.23. The cost of both methods against n is measured in
+    /// docs/work_precision.md.
     pub fn resolve(self, p: &Parameters, tolerance: f64) -> Method {
         if self != Method::Automatic {
             return self;
@@ -58,7 +59,7 @@ impl Method {
         let segments = p.segments() as f64;
         let m_p = p.m_v / p.n_masses as f64;
         let lambda = (4.0 * segments * p.b_v / m_p).max(2.0 * (segments * p.k_v / m_p).sqrt());
-        let threshold = 1.3e5 * (1e-4 / tolerance).powf(0.39);
+        let threshold = 1.1e5 * (1e-4 / tolerance).powf(0.39);
         if lambda > threshold {
             Method::Stiff
         } else {
@@ -88,21 +89,21 @@ mod tests {
         assert_eq!(auto(0, 0.017783, 1e-4), Method::Explicit);
         assert_eq!(auto(10, 0.017783, 1e-4), Method::Explicit, "the default case");
         assert_eq!(
-            (auto(11, 0.017783, 1e-4), auto(12, 0.017783, 1e-4)),
+            (auto(10, 0.017783, 1e-4), auto(11, 0.017783, 1e-4)),
             (Method::Explicit, Method::Stiff)
         );
         assert_eq!(auto(10, 0.003846, 1e-4), Method::Stiff, "carbon fibres are 4.6x stiffer");
         assert_eq!(auto(24, 0.017783, 1e-6), Method::Explicit, "Rodas4's steps grow with accuracy");
         assert_eq!(
-            (auto(28, 0.017783, 1e-6), auto(29, 0.017783, 1e-6)),
+            (auto(26, 0.017783, 1e-6), auto(27, 0.017783, 1e-6)),
             (Method::Explicit, Method::Stiff)
         );
         assert_eq!(
-            (auto(18, 0.017783, 1e-5), auto(19, 0.017783, 1e-5)),
+            (auto(16, 0.017783, 1e-5), auto(17, 0.017783, 1e-5)),
             (Method::Explicit, Method::Stiff)
         );
         assert_eq!(
-            (auto(7, 0.017783, 1e-3), auto(8, 0.017783, 1e-3)),
+            (auto(6, 0.017783, 1e-3), auto(7, 0.017783, 1e-3)),
             (Method::Explicit, Method::Stiff)
         );
         assert_eq!(Method::Stiff.resolve(&Parameters::default(), 1e-4), Method::Stiff);
