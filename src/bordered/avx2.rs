@@ -37,10 +37,12 @@ fn store_rows<const N: usize>(to: &mut [[f64; 2]], v: [__m128d; N]) {
     }
 }
 
-/// [`BorderedPair::forward_window`] with AVX2 (callers check the CPU has
-/// AVX2 and FMA).
+/// [`BorderedPair::forward_window`] with AVX2.
+///
+/// # Safety
+/// The CPU must support AVX2 and FMA.
 #[target_feature(enable = "avx2,fma")]
-pub(super) fn forward_window(s: &BorderedPair, b: &mut [[f64; 2]]) -> usize {
+pub(super) unsafe fn forward_window(s: &BorderedPair, b: &mut [[f64; 2]]) -> usize {
     let (m, a) = (s.m, &s.data[..]);
     let b = &mut b[..=m];
     let (mut cur, mut x0, mut x1, mut x2) = (load(&b[0]), load(&b[1]), load(&b[2]), load(&b[3]));
@@ -55,37 +57,67 @@ pub(super) fn forward_window(s: &BorderedPair, b: &mut [[f64; 2]]) -> usize {
         let col = j * LD + KV;
         let mult: &[[f64; 2]; 3] = a[col + 1..col + 4].try_into().unwrap();
         store(&mut b[j], cur);
-        (cur, x0, x1, x2) = (
-            _mm_fnmadd_pd(load(&mult[0]), cur, x0),
-            _mm_fnmadd_pd(load(&mult[1]), cur, x1),
-            _mm_fnmadd_pd(load(&mult[2]), cur, x2),
-            load(&b[j + 4]),
-        );
+        let (m0, m1, m2) = (load(&mult[0]), load(&mult[1]), load(&mult[2]));
+        // SAFETY: register operations, on a CPU with FMA as this function
+        // requires. (Rust 1.87 made them safe where the feature is enabled;
+        // the block is for older ones.)
+        #[allow(unused_unsafe)]
+        unsafe {
+            (x0, x1, x2) = (
+                _mm_fnmadd_pd(m0, cur, x0),
+                _mm_fnmadd_pd(m1, cur, x1),
+                _mm_fnmadd_pd(m2, cur, x2),
+            );
+        }
+        (cur, x0, x1, x2) = (x0, x1, x2, load(&b[j + 4]));
         j += 1;
     }
     store_rows(&mut b[j..j + 4], [cur, x0, x1, x2]);
     j
 }
 
-/// [`BorderedPair::back_window`] with AVX2 (callers check the CPU has AVX2
-/// and FMA).
+/// [`BorderedPair::back_window`] with AVX2.
+///
+/// # Safety
+/// The CPU must support AVX2 and FMA.
 #[target_feature(enable = "avx2,fma")]
-pub(super) fn back_window(s: &BorderedPair, b: &mut [[f64; 2]]) -> usize {
+pub(super) unsafe fn back_window(s: &BorderedPair, b: &mut [[f64; 2]]) -> usize {
     let (m, a) = (s.m, &s.data[..]);
     let b = &mut b[..=m];
     let mut j = m;
     let mut cur = load(&b[j]);
-    let mut x: [__m128d; 6] = std::array::from_fn(|i| load(&b[j - 6 + i]));
+    let [mut x0, mut x1, mut x2, mut x3, mut x4, mut x5] = [
+        load(&b[j - 6]),
+        load(&b[j - 5]),
+        load(&b[j - 4]),
+        load(&b[j - 3]),
+        load(&b[j - 2]),
+        load(&b[j - 1]),
+    ];
     while j > KV {
         let col = j * LD + KV;
         let u: &[[f64; 2]; 6] = a[col - 6..col].try_into().unwrap();
-        store(&mut b[j], _mm_mul_pd(cur, load(&s.inv_diag[j])));
-        let y: [__m128d; 6] = std::array::from_fn(|i| _mm_fnmadd_pd(load(&u[i]), cur, x[i]));
-        cur = y[5];
-        x = [load(&b[j - 7]), y[0], y[1], y[2], y[3], y[4]];
+        let inv = load(&s.inv_diag[j]);
+        let u = [load(&u[0]), load(&u[1]), load(&u[2]), load(&u[3]), load(&u[4]), load(&u[5])];
+        // SAFETY: register operations, on a CPU with AVX2 and FMA as this
+        // function requires (safe where the feature is enabled from Rust
+        // 1.87 on; the block is for older ones).
+        #[allow(unused_unsafe)]
+        unsafe {
+            store(&mut b[j], _mm_mul_pd(cur, inv));
+            (x0, x1, x2, x3, x4, x5) = (
+                _mm_fnmadd_pd(u[0], cur, x0),
+                _mm_fnmadd_pd(u[1], cur, x1),
+                _mm_fnmadd_pd(u[2], cur, x2),
+                _mm_fnmadd_pd(u[3], cur, x3),
+                _mm_fnmadd_pd(u[4], cur, x4),
+                _mm_fnmadd_pd(u[5], cur, x5),
+            );
+        }
+        (cur, x5, x4, x3, x2, x1, x0) = (x5, x4, x3, x2, x1, x0, load(&b[j - 7]));
         j -= 1;
     }
     store(&mut b[j], cur);
-    store_rows(&mut b[j - 6..j], x);
+    store_rows(&mut b[j - 6..j], [x0, x1, x2, x3, x4, x5]);
     j
 }
