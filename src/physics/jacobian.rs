@@ -191,7 +191,7 @@ impl Model {
         let mut at_d = [([0.0; 2], [0.0; 2]); 2];
         let mut first = [(ZERO, ZERO); 2];
         for f in 0..2 {
-            let to = if n > 0 { self.node_at(y, f, 1) } else { anchors[f] };
+            let to = if n > 0 { self.mass_node(f, 1, y) } else { anchors[f] };
             let e = Element::between(d, dd, to.0, to.1);
             let w = [to.1[0] - dd[0], to.1[1] - dd[1]];
             let (tension, gr, gw) = segment_blocks(&self.segment, &e, w, taut[f * segments])
@@ -241,7 +241,7 @@ impl Model {
             std::array::from_fn(|r| exchanged(a[r], b[1 - r]))
         };
         let node = |a: Node, b: Node| (exchanged(a.0, b.0), exchanged(a.1, b.1));
-        let mass = |j: usize| node(self.node_at(y, 0, j), self.node_at(y, 1, j));
+        let mass = |j: usize| node(self.mass_node(0, j, y), self.mass_node(1, j, y));
         let mut prev = (lanes(first[0].0, first[1].0), lanes(first[0].1, first[1].1));
         let at_d = (exchanged(at_d[0].0, at_d[1].0), exchanged(at_d[0].1, at_d[1].1));
         let mut from = mass(1);
@@ -291,13 +291,6 @@ impl Model {
         }
     }
 
-    /// Position and velocity of mass `j` of fibre `f`.
-    #[inline(always)]
-    fn node_at(&self, y: &[f64], f: usize, j: usize) -> Node {
-        let o = self.layout.mass(f, j);
-        ([y[o], y[o + 1]], [y[o + 2], y[o + 3]])
-    }
-
     /// Writes `∂f/∂t` of [`Self::derivatives`] at `(t, y)` on the branches
     /// `taut` into `ft`: only the rows of the nodes next to the anchors are
     /// non-zero.
@@ -321,8 +314,7 @@ impl Model {
             let (from, row, scale) = if n == 0 {
                 (d, pend + 1, None)
             } else {
-                let o = lay.mass(f, n);
-                (([y[o], y[o + 1]], [y[o + 2], y[o + 3]]), o + 2, Some(self.inv_mass))
+                (self.mass_node(f, n, y), lay.mass(f, n) + 2, Some(self.inv_mass))
             };
             let e = Element::between(from.0, from.1, anchor.0, anchor.1);
             let w = [anchor.1[0] - from.1[0], anchor.1[1] - from.1[1]];

@@ -219,7 +219,7 @@ impl Model {
 
     /// Mass `j` (1..=n) of fibre `f` as a node.
     #[inline]
-    fn mass_node<S: Scalar>(&self, f: usize, j: usize, y: &[S]) -> Node<S> {
+    pub(super) fn mass_node<S: Scalar>(&self, f: usize, j: usize, y: &[S]) -> Node<S> {
         let o = self.layout.mass(f, j);
         ([y[o], y[o + 1]], [y[o + 2], y[o + 3]])
     }

@@ -42,6 +42,7 @@ pub trait Real:
 {
     /// The constant `v` (no derivative; in every lane).
     fn constant(v: f64) -> Self;
+    /// The square root (correctly rounded in each lane).
     fn sqrt(self) -> Self;
 }
 

@@ -42,13 +42,13 @@ impl Method {
     /// step follows the tolerance. The threshold, 1.1e5 s⁻¹ at tol 1e-4 and
     /// growing like `tol^−0.39`, takes Rodas4 for steel fibres from n = 11 at
     /// tol 1e-4, 17 at 1e-5, 27 at 1e-6 and 7 at 1e-3. At the last n below
-    /// each threshold DOPRI5's CPU time over Rodas4's (first second, two runs:
-    /// docs/measurements/method-crossover.md and method-crossover-boundaries.md)
-    /// is 1.12 twice at 10 and 1e-4 (the default case), 1.03 and 1.00 at 16
-    /// and 1e-5, 1.08 and 1.07 at 26 and 1e-6: within 15 % of the crossing;
-    /// at 6 and 1e-3, where both take 0.02-0.05 s and runs scatter more,
-    /// 1.00 and 1.23. The cost of both methods against n is measured in
-    /// docs/work_precision.md.
+    /// each threshold DOPRI5's wall time over Rodas4's (the simulation loop
+    /// of the first second, two runs: docs/measurements/method-crossover.md
+    /// and method-crossover-boundaries.md) is 1.12 twice at 10 and 1e-4 (the
+    /// default case), 1.03 and 1.00 at 16 and 1e-5, 1.08 and 1.07 at 26 and
+    /// 1e-6: the method taken is within 15 % of the faster; at 6 and 1e-3,
+    /// where both take 0.02-0.05 s and runs scatter more, 1.00 and 1.23. The
+    /// cost of both methods against n is measured in docs/work_precision.md.
     pub fn resolve(self, p: &Parameters, tolerance: f64) -> Method {
         if self != Method::Automatic {
             return self;

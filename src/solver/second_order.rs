@@ -287,7 +287,8 @@ impl Accelerations<'_> {
     /// [`Self::write_row`], `below = 3`), lane 1 row `b`'s of column
     /// `b + 3 − t` (its window reversed). Two rows mirrored around the
     /// border (`a + b = 2·border`) are one chain row in the two lanes of a
-    /// [`BorderedPair`]: written there as one window of lane pairs.
+    /// [`BorderedPair`]: away from the chains' ends (`3 <= a <= border − 3`)
+    /// written there as one window of lane pairs, else row by row.
     #[inline(always)]
     pub fn write_row_pair(&mut self, a: usize, b: usize, k: &[[f64; 2]; 7], c: &[[f64; 2]; 7]) {
         if let Target::Bordered { k: kp, c: cp, border } = &mut self.to {
