@@ -236,7 +236,7 @@ impl Model {
         acc: &mut Accelerations,
     ) {
         let (n, lay, inv_m, law) = (self.layout.n, self.layout, self.inv_mass, &self.segment);
-        let segments = n + 1;
+        let (segments, p0) = (n + 1, lay.pair_of(lay.pendulum()));
         let lanes = |a: Mat2, b: Mat2| -> Mat2<Lanes> {
             std::array::from_fn(|r| exchanged(a[r], b[1 - r]))
         };
@@ -262,7 +262,6 @@ impl Model {
             // before, the one behind two after), fibre 2's mirrored.
             let own = lay.pair_of(lay.mass(0, j));
             let mirrored = lay.pair_of(lay.mass(1, j)) + 1;
-            let p0 = lay.pair_of(lay.pendulum());
             debug_assert_eq!(own + mirrored, 2 * p0, "the fibres' pairs mirror around φ");
             debug_assert!(j == 1 || lay.pair_of(lay.mass(0, j - 1)) == own + 2);
             for r in 0..2 {
