@@ -18,10 +18,17 @@ def machine() -> str:
     model = "unknown CPU"
     cpuinfo = pathlib.Path("/proc/cpuinfo")
     if cpuinfo.exists():
+        # The first processor's fields; "model name" alone can hide the
+        # generation (an EPYC of family 23 is Zen 1/2, of family 25 Zen 3/4).
+        fields: dict[str, str] = {}
         for line in cpuinfo.read_text().splitlines():
-            if line.startswith("model name"):
-                model = line.split(":", 1)[1].strip()
+            if not line.strip():
                 break
+            key, _, value = line.partition(":")
+            fields.setdefault(key.strip(), value.strip())
+        model = fields.get("model name", model)
+        if "cpu family" in fields:
+            model += f" (family {fields['cpu family']}, model {fields.get('model', '?')})"
     load = ", load average {:.1f}".format(os.getloadavg()[0]) if hasattr(os, "getloadavg") else ""
     return f"{model}, {os.cpu_count()} cores, {platform.system()} {platform.machine()}{load}"
 
