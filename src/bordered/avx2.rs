@@ -7,12 +7,14 @@
 //! row (and moves them through general registers around the interchanges).
 //! Here each row is one vector: `x − m·cur` is `_mm_fnmadd_pd(m, cur, x)`,
 //! the single rounding of the portable `(−m).mul_add(cur, x)`, and `cur ·
-//! 1/U_jj` one `_mm_mul_pd`; the rare interchanges go through memory. The
-//! bits are the portable version's (tested in the parent module).
+//! 1/U_jj` one `_mm_mul_pd`; an interchange is a lane shuffle of two rows
+//! (through memory, as it once went, the store-to-load stall of its scalar
+//! stores took 40 % of the pass's samples at n = 50). The bits are the
+//! portable version's (tested in the parent module).
 
 use std::arch::x86_64::*;
 
-use super::{swap_lanes, BorderedPair, KV, LD};
+use super::{BorderedPair, KV, LD};
 
 /// The lane pair at `v`.
 #[inline(always)]
@@ -37,6 +39,16 @@ fn store_rows<const N: usize>(to: &mut [[f64; 2]], v: [__m128d; N]) {
     }
 }
 
+/// Lane `l` of `a` and of `b` interchanged, in registers (through memory,
+/// the narrower stores of a swap stall the wider load that follows).
+#[inline(always)]
+fn swap_lane(a: &mut __m128d, b: &mut __m128d, l: usize) {
+    // SAFETY: SSE2 register operations (every x86-64 CPU).
+    let (b0_a1, a0_b1) =
+        unsafe { (_mm_shuffle_pd::<0b10>(*b, *a), _mm_shuffle_pd::<0b10>(*a, *b)) };
+    (*a, *b) = if l == 0 { (b0_a1, a0_b1) } else { (a0_b1, b0_a1) };
+}
+
 /// [`BorderedPair::forward_window`] with AVX2.
 ///
 /// # Safety
@@ -48,11 +60,16 @@ pub(super) unsafe fn forward_window(s: &BorderedPair, b: &mut [[f64; 2]]) -> usi
     let (mut cur, mut x0, mut x1, mut x2) = (load(&b[0]), load(&b[1]), load(&b[2]), load(&b[3]));
     let mut j = 0;
     while j + 3 < m {
-        if s.pivots[j] != [0, 0] {
-            let w: &mut [[f64; 2]; 4] = (&mut b[j..j + 4]).try_into().unwrap();
-            store_rows(w, [cur, x0, x1, x2]);
-            swap_lanes(w, s.pivots[j]);
-            (cur, x0, x1, x2) = (load(&w[0]), load(&w[1]), load(&w[2]), load(&w[3]));
+        let p = s.pivots[j];
+        if p != [0, 0] {
+            for (l, p) in p.into_iter().enumerate() {
+                match p {
+                    0 => {}
+                    1 => swap_lane(&mut cur, &mut x0, l),
+                    2 => swap_lane(&mut cur, &mut x1, l),
+                    _ => swap_lane(&mut cur, &mut x2, l),
+                }
+            }
         }
         let col = j * LD + KV;
         let mult: &[[f64; 2]; 3] = a[col + 1..col + 4].try_into().unwrap();
