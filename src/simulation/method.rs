@@ -47,8 +47,14 @@ impl Method {
     /// and method-crossover-boundaries.md) is 1.12 twice at 10 and 1e-4 (the
     /// default case), 1.03 and 1.00 at 16 and 1e-5, 1.08 and 1.07 at 26 and
     /// 1e-6: the method taken is within 15 % of the faster; at 6 and 1e-3,
-    /// where both take 0.02-0.05 s and runs scatter more, 1.00 and 1.23. The
-    /// cost of both methods against n is measured in docs/work_precision.md.
+    /// where both take 0.02-0.05 s and runs scatter more, 1.00 and 1.23. Those
+    /// records are of one machine; on a CPU of family 25 DOPRI5 gains on
+    /// Rodas4 and the times cross near n = 8, 12, 21 and 35 at 1e-3 to 1e-6
+    /// (method-crossover-family25.md), so there the rule takes Rodas4 up to
+    /// 1.3x (1e-5) and 1.4x (1e-6) DOPRI5's time early. The rule stays one
+    /// for every CPU: which method runs, and so the results, must not depend
+    /// on the machine. The cost of both methods against n is measured in
+    /// docs/work_precision.md.
     pub fn resolve(self, p: &Parameters, tolerance: f64) -> Method {
         if self != Method::Automatic {
             return self;
