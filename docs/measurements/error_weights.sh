@@ -9,14 +9,7 @@
 # times are not comparable: the patch reads the weights under a lock in every step).
 #   docs/measurements/error_weights.sh
 set -euo pipefail
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
-TREE="$(mktemp -d)"
-trap 'git -C "$ROOT" worktree remove --force "$TREE"' EXIT
-git -C "$ROOT" worktree add --detach "$TREE" 5ff6451 >/dev/null
-git -C "$TREE" apply "$ROOT/docs/measurements/error_weights.patch"
-CARGO_TARGET_DIR="$ROOT/target/error-weights" cargo build --release --example solver_probe \
-    --manifest-path "$TREE/Cargo.toml"
-PROBE="$ROOT/target/error-weights/release/examples/solver_probe"
+source "$(dirname "${BASH_SOURCE[0]}")/patched_probe.sh" 5ff6451 error_weights.patch error-weights
 for n in 10 30 50; do
     for v in 1 3 10; do
         out="$(FP_VEL_NOMINAL=$v "$PROBE" compare "$n" 1 2,1,2 1e-6,1e-4,1e-4)"

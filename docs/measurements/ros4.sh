@@ -9,14 +9,7 @@
 # second against DOPRI5 at 1e-9, which the patch leaves alone; the same probe runs both methods.
 #   docs/measurements/ros4.sh
 set -euo pipefail
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
-TREE="$(mktemp -d)"
-trap 'git -C "$ROOT" worktree remove --force "$TREE"' EXIT
-git -C "$ROOT" worktree add --detach "$TREE" 2197e24 >/dev/null
-git -C "$TREE" apply "$ROOT/docs/measurements/ros4.patch"
-CARGO_TARGET_DIR="$ROOT/target/ros4" cargo build --release --example solver_probe \
-    --manifest-path "$TREE/Cargo.toml"
-PROBE="$ROOT/target/ros4/release/examples/solver_probe"
+source "$(dirname "${BASH_SOURCE[0]}")/patched_probe.sh" 2197e24 ros4.patch ros4
 for n in 10 50; do
     echo "n_masses = $n, Rodas4: $("$PROBE" compare "$n" 1 1,2 1e-9,1e-4 | tail -1)"
     echo "n_masses = $n, ROS4:   $(FP_ROS4=1 "$PROBE" compare "$n" 1 1,2 1e-9,1e-4 | tail -1)"
