@@ -309,17 +309,9 @@ impl BorderedPair {
         let mut j = 0;
         let (mut cur, mut x0, mut x1, mut x2) = (b[0], b[1], b[2], b[3]);
         while j + 3 < m {
-            let p = self.pivots[j];
-            if p != [0, 0] {
-                for (l, p) in p.into_iter().enumerate() {
-                    match p {
-                        0 => {}
-                        1 => std::mem::swap(&mut cur[l], &mut x0[l]),
-                        2 => std::mem::swap(&mut cur[l], &mut x1[l]),
-                        _ => std::mem::swap(&mut cur[l], &mut x2[l]),
-                    }
-                }
-            }
+            interchange(self.pivots[j], &mut cur, [&mut x0, &mut x1, &mut x2], |a, b, l| {
+                std::mem::swap(&mut a[l], &mut b[l])
+            });
             b[j] = cur;
             let col = j * LD + KV;
             let mult: &[[f64; 2]; 3] = a[col + 1..col + 4].try_into().unwrap();
@@ -372,6 +364,30 @@ impl BorderedPair {
         b[j] = cur;
         b[j - 6..j].copy_from_slice(&[x0, x1, x2, x3, x4, x5]);
         j
+    }
+}
+
+/// Row `j`'s interchanges in the forward window: lane `l` of `cur` with that
+/// of row `j + p[l]` among the three `below` it; `swap(a, b, l)` exchanges
+/// lane `l` of two rows (of the portable or the AVX2 representation).
+#[inline(always)]
+fn interchange<R>(
+    p: [u8; 2],
+    cur: &mut R,
+    below: [&mut R; 3],
+    swap: impl Fn(&mut R, &mut R, usize),
+) {
+    if p == [0, 0] {
+        return;
+    }
+    let [x0, x1, x2] = below;
+    for (l, p) in p.into_iter().enumerate() {
+        match p {
+            0 => {}
+            1 => swap(cur, &mut *x0, l),
+            2 => swap(cur, &mut *x1, l),
+            _ => swap(cur, &mut *x2, l),
+        }
     }
 }
 

@@ -8,13 +8,13 @@
 //! Here each row is one vector: `x − m·cur` is `_mm_fnmadd_pd(m, cur, x)`,
 //! the single rounding of the portable `(−m).mul_add(cur, x)`, and `cur ·
 //! 1/U_jj` one `_mm_mul_pd`; an interchange is a lane shuffle of two rows
-//! (through memory, as it once went, the store-to-load stall of its scalar
-//! stores took 40 % of the pass's samples at n = 50). The bits are the
-//! portable version's (tested in the parent module).
+//! (through memory, as it once went, the vector load after its scalar
+//! stores missed store-to-load forwarding and stalled the pass). The bits
+//! are the portable version's (tested in the parent module).
 
 use std::arch::x86_64::*;
 
-use super::{BorderedPair, KV, LD};
+use super::{interchange, BorderedPair, KV, LD};
 
 /// The lane pair at `v`.
 #[inline(always)]
@@ -60,17 +60,7 @@ pub(super) unsafe fn forward_window(s: &BorderedPair, b: &mut [[f64; 2]]) -> usi
     let (mut cur, mut x0, mut x1, mut x2) = (load(&b[0]), load(&b[1]), load(&b[2]), load(&b[3]));
     let mut j = 0;
     while j + 3 < m {
-        let p = s.pivots[j];
-        if p != [0, 0] {
-            for (l, p) in p.into_iter().enumerate() {
-                match p {
-                    0 => {}
-                    1 => swap_lane(&mut cur, &mut x0, l),
-                    2 => swap_lane(&mut cur, &mut x1, l),
-                    _ => swap_lane(&mut cur, &mut x2, l),
-                }
-            }
-        }
+        interchange(s.pivots[j], &mut cur, [&mut x0, &mut x1, &mut x2], swap_lane);
         let col = j * LD + KV;
         let mult: &[[f64; 2]; 3] = a[col + 1..col + 4].try_into().unwrap();
         store(&mut b[j], cur);
